@@ -1,0 +1,24 @@
+# The result of one trial.
+uint64 run_seed
+uint32 generation
+uint32 group_index
+uint32 sequence_index
+uint32 trial_index
+# "A" or "B"
+string environment
+float64 m_ev
+float64 u
+float64 p
+uint32 collisions
+uint32 steps_run
+bool early_end
+bool faulted
+string fault_reason
+# Per robot (index = robot id):
+uint32[] steps_in_nest_phase1
+uint32[] steps_in_nest_phase3
+# Task done in Phase 2: "F", "P", or "" for none.
+string[] task
+bool[] frozen
+uint32[] stalled_steps
+uint32[] rejected_commands

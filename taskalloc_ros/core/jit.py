@@ -1,0 +1,13 @@
+"""The decorators that let a core function be both the reference and the engine's code.
+
+A function marked `@jitable` or `@jitable_arrays` is a plain Python function when the
+reference core calls it, and is compiled wherever the batch engine's compiled loop calls it.
+`@jitable_arrays` marks functions that take arrays: numba inlines them at its IR level, so
+that passing arrays costs no reference counting in the engine's inner loop. Small scalar
+functions (`@jitable`) are left to LLVM, which inlines them on its own.
+"""
+
+from numba.extending import register_jitable
+
+jitable = register_jitable
+jitable_arrays = register_jitable(inline="always")

@@ -1,0 +1,1 @@
+"""ROS 2 nodes of taskalloc_ros (one console script each)."""
