@@ -83,8 +83,8 @@ $(STAMPS)/msgs: $(STAMPS)/tools $(MSG_FILES)
 	@touch $@
 
 # The project itself, editable, with its pinned Python dependencies.
-$(STAMPS)/editable: $(STAMPS)/msgs setup.py setup.cfg pyproject.toml package.xml $(PY_PINS)
-	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation -e '.[test]'
+$(STAMPS)/editable: $(STAMPS)/msgs setup.py setup.cfg pyproject.toml package.xml $(PY_PINS) Makefile
+	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation -e '.[test,ray]'
 	@touch $@
 
 test: setup

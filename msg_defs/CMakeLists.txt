@@ -20,6 +20,8 @@ set(TASKALLOC_INTERFACES
   "msg/EvolutionProgress.msg"
   "srv/SetGenotype.srv"
   "srv/Trigger.srv"
+  "srv/StartTrial.srv"
+  "srv/PlaceRobots.srv"
 )
 
 rosidl_generate_interfaces(${PROJECT_NAME}

@@ -1,5 +1,7 @@
 # The result of one trial.
 uint64 run_seed
+# Random stream of the seed tuple (0 evolution, 1 post-evaluation, 2 demo).
+uint32 stream
 uint32 generation
 uint32 group_index
 uint32 sequence_index
@@ -12,6 +14,8 @@ float64 p
 uint32 collisions
 uint32 steps_run
 bool early_end
+# Length of Phase 2 in this trial (steps).
+uint32 phase2_steps
 bool faulted
 string fault_reason
 # Per robot (index = robot id):
@@ -22,3 +26,5 @@ string[] task
 bool[] frozen
 uint32[] stalled_steps
 uint32[] rejected_commands
+# Wheel commands outside [-1, 1], clamped and used.
+uint32[] clamped_commands

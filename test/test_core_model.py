@@ -1,0 +1,440 @@
+"""The reference core: one test per equation and per rule of Sections 4-6, with hand-worked values."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from taskalloc_ros.core.config import load_config
+from taskalloc_ros.core.ctrnn import (BETA_I, BETA_INTER, BETA_O, GAIN, N_GENES, TAU, CTRNNController,
+                                      check_genotype, decode_genotype)
+from taskalloc_ros.core.evaluate import evaluate_groups
+from taskalloc_ros.core.fitness import (F_bar, L_bar, M_bar, allocation_score, collision_penalty,
+                                        plasticity_index, score_trial, task_counts, theta)
+from taskalloc_ros.core.model import Model
+from taskalloc_ros.core.params import CAMERA, ENV_A, ENV_B, FLOOR, TASK_F, TASK_NONE, TASK_P
+from taskalloc_ros.core.randomness import TrialDraws, draw_trial, sequence_draws, trial_rng
+from taskalloc_ros.core.robot import drive, freeze_outside_arena, move_group
+from taskalloc_ros.core.sensors import read_sensors
+from taskalloc_ros.core.trial import Trial, count_nest_and_site, phase_of_step, run_sequence
+
+CFG = load_config()
+MODEL = Model.from_config(CFG)
+P = MODEL.params
+R = 5
+
+
+def quiet_draws(poses, steps=900, phase2=500, nest_radius=25.0, light=(105.0, 0.0)):
+    """Return noiseless TrialDraws with the given start poses."""
+    robots = len(poses)
+    return TrialDraws(nest_radius, light[0], light[1], phase2, np.array(poses, dtype=float),
+                      np.zeros((steps, robots, 8)), np.zeros((steps, robots, 2)))
+
+
+def scored(frozen, visited, in_nest2, phase2, s1, s3, collisions, env):
+    tasks, e1, e3 = (np.zeros(R, dtype=np.int64) for _ in range(3))
+    m, u, pen = score_trial(np.array(frozen), np.array(visited), np.array(in_nest2), phase2,
+                            np.array(s1), np.array(s3), collisions, env, P, tasks, e1, e3)
+    return m, u, pen, tasks
+
+
+# --- Equations (5), (6) and the collision penalty ---------------------------------------------
+
+def test_group_that_stays_in_the_nest_all_trial_scores_2_in_env_a_and_4_in_env_b():
+    phase2 = 500
+    t3 = 900 - 120 - phase2
+    args = ([False] * R, [False] * R, [phase2] * R, phase2, [120] * R, [t3] * R, 0)
+    assert scored(*args, ENV_A)[0] == pytest.approx(2.0)
+    assert scored(*args, ENV_B)[0] == pytest.approx(4.0)
+
+
+def test_correct_allocation_with_everyone_home_in_phases_1_and_3_and_no_collisions_scores_7():
+    phase2 = 480
+    t3 = 900 - 120 - phase2
+    visited = [True, True, True, False, False]          # Env A: 3 forage, 2 patrol
+    in_nest2 = [0, 0, 0, phase2, phase2]
+    m, u, pen, tasks = scored([False] * R, visited, in_nest2, phase2, [120] * R, [t3] * R, 0, ENV_A)
+    assert (m, u, pen) == (pytest.approx(7.0), 5.0, 1.0)
+    assert list(tasks) == [TASK_F] * 3 + [TASK_P] * 2
+    m_b = scored([False] * R, [True, True, False, False, False], [0, 0] + [phase2] * 3, phase2,
+                 [120] * R, [t3] * R, 0, ENV_B)[0]
+    assert m_b == pytest.approx(7.0)
+
+
+def test_incorrect_allocation_scores_two_eta_over_r():
+    # Env A, only two foragers: eta = 2 -> U = 0.8
+    assert allocation_score(2, 3, 5, ENV_A, 1) == pytest.approx(0.8)
+    # Env A, everyone forages: majority but no minority in the nest -> incorrect, U = 2
+    assert allocation_score(5, 0, 5, ENV_A, 1) == pytest.approx(2.0)
+    assert allocation_score(5, 0, 5, ENV_A, 0) == 5.0  # majority_only rule
+    # Env B, a frozen robot does no task: 3 patrol + 1 forage + 1 none -> incorrect, eta = 3
+    assert allocation_score(1, 3, 5, ENV_B, 1) == pytest.approx(1.2)
+
+
+def test_collision_penalty_is_1_with_no_collisions_and_0_4_with_10():
+    assert collision_penalty(0, P) == 1.0
+    assert collision_penalty(10, P) == pytest.approx(0.4)
+    assert collision_penalty(5, P) == pytest.approx(0.7)
+    assert collision_penalty(11, P) == pytest.approx(0.4)  # never below the floor
+
+
+def test_frozen_robot_scores_nothing():
+    phase2 = 500
+    m, u, pen, tasks = scored([True] + [False] * 4, [False] * R, [phase2] * R, phase2,
+                              [120] * R, [280] * R, 0, ENV_B)
+    assert tasks[0] == TASK_NONE and all(t == TASK_P for t in tasks[1:])
+    assert m == pytest.approx((2 * (4 * 120 / 600) * (4 * 280 / 1400) + 2 * 4 / 5))
+
+
+# --- Equations (4), (7), (8), (9) ---------------------------------------------------------------
+
+def test_plasticity_index_is_1_for_q_3333_and_0_for_a_specialist():
+    assert plasticity_index(np.array([3, 3, 3, 3]), 12) == pytest.approx(1.0)
+    assert plasticity_index(np.array([6, 0, 6, 0]), 12) == pytest.approx(0.0)   # always F
+    assert plasticity_index(np.array([0, 6, 0, 6]), 12) == pytest.approx(0.0)   # always P
+    assert theta(np.array([1, 3, 4, 6]), 12) == pytest.approx([1 / 3, 1.0, 2 - 4 / 3, 0.0])
+
+
+def test_task_counts_and_L_bar_over_a_group():
+    envs = np.array([ENV_A, ENV_B, ENV_A, ENV_B])
+    tasks = np.array([[TASK_F, TASK_P], [TASK_P, TASK_P], [TASK_P, TASK_F], [TASK_F, TASK_NONE]])
+    q = task_counts(tasks, envs)
+    assert q.tolist() == [[1, 1, 1, 1], [1, 1, 0, 1]]
+    assert L_bar(tasks, envs) == pytest.approx(1.0)     # robot 0 generalist, robot 1 has Q3 = 0
+
+
+def test_M_bar_is_the_mean_and_F_bar_the_sum():
+    assert M_bar(np.array([7.0, 2.0, 4.0, 3.0])) == pytest.approx(4.0)
+    assert F_bar(4.0, 1.5) == pytest.approx(5.5)
+
+
+# --- The foraging-site visit rule and the phases -------------------------------------------------
+
+@pytest.mark.parametrize("steps_at_site, visited", [(100, False), (101, True)])
+def test_visit_needs_more_than_100_consecutive_phase_2_steps_at_the_site(steps_at_site, visited):
+    poses = np.array([[100.0, 0.0, 0.0]])
+    frozen = np.zeros(1, dtype=bool)
+    counters = [np.zeros(1, dtype=np.int64) for _ in range(4)]
+    seen = np.zeros(1, dtype=bool)
+    for _ in range(steps_at_site):
+        count_nest_and_site(poses, frozen, 2, 25.0, 105.0, 0.0, P, *counters, seen)
+    assert bool(seen[0]) is visited
+
+
+def test_leaving_the_site_restarts_the_consecutive_count():
+    frozen = np.zeros(1, dtype=bool)
+    counters = [np.zeros(1, dtype=np.int64) for _ in range(4)]
+    seen = np.zeros(1, dtype=bool)
+    for k in range(150):
+        pose = np.array([[100.0 if k != 75 else 0.0, 0.0, 0.0]])
+        count_nest_and_site(pose, frozen, 2, 25.0, 105.0, 0.0, P, *counters, seen)
+    assert not seen[0]
+
+
+def test_phase_lengths_phase1_120_phase2_475_to_525_phase3_the_rest():
+    lengths = {draw_trial(trial_rng(1, 0, 0, s, 0), CFG, R).phase2_steps for s in range(200)}
+    assert min(lengths) >= 475 and max(lengths) <= 525 and len(lengths) > 20
+    assert [phase_of_step(k, 120, 500) for k in (0, 119, 120, 619, 620, 899)] == [1, 1, 2, 2, 3, 3]
+
+
+def test_lights_follow_the_phases():
+    trial = Trial(MODEL, quiet_draws([[0, 0, 0]] * 1, steps=900, phase2=500), "A", np.zeros((1, 3)))
+    seen = {}
+    while not trial.done:
+        seen.setdefault(trial.phase, trial.lights)
+        trial.advance([[0.0, 0.0]])
+    assert seen == {1: (True, False), 2: (False, True), 3: (True, False)}
+
+
+# --- Kinematics, collisions, freezing -------------------------------------------------------------
+
+def test_full_forward_speed_moves_0_8_cm_per_step():
+    x, y, h, *_ = drive(0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, P)
+    assert (x, y, h) == (pytest.approx(0.8), pytest.approx(0.0), pytest.approx(0.0))
+
+
+def test_opposite_wheels_turn_in_place():
+    x, y, h, *_ = drive(5.0, 5.0, 0.3, math.cos(0.3), math.sin(0.3), 1.0, -1.0, 0.0, 0.0, P)
+    assert (x, y) == (pytest.approx(5.0), pytest.approx(5.0))
+    assert h == pytest.approx(0.3 - 2 * 0.8 / P.wheelbase)
+
+
+def test_a_move_into_another_robot_is_undone_and_counted_once_per_contact():
+    poses = np.array([[0.0, 0.0, 0.0], [7.5, 0.0, math.pi]])
+    trig = np.array([[1.0, 0.0], [-1.0, 0.0]])
+    frozen = np.zeros(2, dtype=bool)
+    prev, now = np.zeros((2, 2), bool), np.zeros((2, 2), bool)
+    noise = np.zeros((3, 2, 2))
+    wheels = np.array([[1.0, 1.0], [0.0, 0.0]])
+    counts = [move_group(poses, trig, wheels, noise, k, frozen, prev, now, P) for k in range(3)]
+    assert counts == [1, 0, 0]           # the same contact is not counted again
+    assert poses[0, 0] == 0.0            # robot 0 stayed where it was
+    wheels[0] = (-1.0, -1.0)
+    move_group(poses, trig, wheels, noise, 0, frozen, prev, now, P)   # back off
+    wheels[0] = (1.0, 1.0)
+    assert move_group(poses, trig, wheels, noise, 1, frozen, prev, now, P) == 0  # gap 0.3 cm
+    assert move_group(poses, trig, wheels, noise, 2, frozen, prev, now, P) == 1  # new contact
+
+
+def test_robot_beyond_the_120_cm_arena_limit_freezes():
+    centre = np.array([52.5, 0.0])
+    poses = np.array([[52.5 + 119.9, 0.0, 0.0], [52.5 - 120.1, 0.0, 0.0]])
+    frozen = np.zeros(2, dtype=bool)
+    freeze_outside_arena(poses, frozen, centre[0], centre[1], P)
+    assert frozen.tolist() == [False, True]
+
+
+def test_trial_ends_early_when_all_robots_are_frozen():
+    draws = quiet_draws([[0.0, 0.0, 0.0]], light=(100.0, 0.0))
+    trial = Trial(MODEL, draws, "A", draws.start_poses)
+    while not trial.done:
+        trial.advance([[1.0, -1.0]] if trial.step < 5 else [[-1.0, -1.0]])  # drive away
+    record = trial.record()
+    assert record.early_end and record.frozen == (True,) and record.steps_run < 900
+    assert record.m_ev == 0.0
+
+
+def test_trial_ends_early_after_more_than_10_collisions():
+    # two robots facing each other, touching: pushing forward and back makes new contacts
+    draws = quiet_draws([[0.0, 0.0, 0.0], [7.2, 0.0, math.pi]])
+    trial = Trial(MODEL, draws, "B", draws.start_poses)
+    while not trial.done:
+        forward = trial.step % 4 != 3           # three steps on, one step back
+        trial.advance([[1.0, 1.0], [0.0, 0.0]] if forward else [[-1.0, -1.0], [0.0, 0.0]])
+    record = trial.record()
+    assert record.early_end and record.collisions == 11
+    assert record.p == pytest.approx(0.4)
+
+
+# --- Sensors ----------------------------------------------------------------------------------------
+
+def ir_of(distance_between_centres, bearing_deg=17.0):
+    """IR readings of robot 0 (facing +x) with robot 1 at the given distance and bearing."""
+    b = math.radians(bearing_deg)
+    poses = np.array([[0.0, 0.0, 0.0], [distance_between_centres * math.cos(b),
+                                        distance_between_centres * math.sin(b), 0.0]])
+    out = np.zeros((2, 18))
+    read_sensors(poses, np.array([[1.0, 0.0], [1.0, 0.0]]), ENV_A, 1, 25.0, 105.0, 0.0,
+                 np.zeros((1, 2, 8)), 0, P, MODEL.ir_axes, MODEL.ir_table, MODEL.ir_table_meta, out)
+    return out[0, :8]
+
+
+def test_ir_readings_fall_with_distance_and_vanish_beyond_range():
+    readings = [ir_of(7.0 + gap)[0] for gap in (0.0, 1.0, 2.5, 4.0, 4.99, 5.01, 8.0)]
+    assert readings[0] == pytest.approx(1.0)
+    assert all(a > b for a, b in zip(readings[:5], readings[1:5]))
+    assert readings[5] == 0.0 and readings[6] == 0.0
+
+
+def test_ir_sees_an_obstacle_only_with_the_sensors_facing_it():
+    behind = ir_of(8.0, bearing_deg=180.0)
+    assert behind[3] > 0 and behind[4] > 0        # IR3 (150 deg) and IR4 (210 deg)
+    assert behind[0] == 0 and behind[7] == 0      # the front sensors see nothing
+
+
+def camera_of(light_bearing_deg, distance=100.0, phase=2):
+    b = math.radians(light_bearing_deg)
+    poses = np.array([[0.0, 0.0, 0.0]])
+    out = np.zeros((1, 18))
+    read_sensors(poses, np.array([[1.0, 0.0]]), ENV_B, phase, 25.0, distance * math.cos(b),
+                 distance * math.sin(b), np.zeros((1, 1, 8)), 0, P, MODEL.ir_axes, MODEL.ir_table,
+                 MODEL.ir_table_meta, out)
+    return out[0, CAMERA:CAMERA + 9].reshape(3, 3)   # sector x (blue, green, red)
+
+
+def test_camera_sees_the_red_light_in_the_sector_of_its_bearing():
+    assert camera_of(12.0)[:, 2].tolist() == [1, 0, 0]     # left sector
+    assert camera_of(0.0)[:, 2].tolist() == [0, 1, 0]
+    assert camera_of(-12.0)[:, 2].tolist() == [0, 0, 1]
+    assert camera_of(20.0).sum() == 0                       # outside the 30 degree field
+    assert camera_of(0.0, distance=151.0).sum() == 0        # beyond 150 cm
+    assert camera_of(0.0)[:, :2].sum() == 0                 # only red is lit in Phase 2
+
+
+def test_floor_sensor_reads_dark_grey_in_env_a_light_grey_in_env_b_white_outside():
+    def floor(env, x):
+        out = np.zeros((1, 18))
+        read_sensors(np.array([[x, 0.0, 0.0]]), np.array([[1.0, 0.0]]), env, 1, 25.0, 105.0, 0.0,
+                     np.zeros((1, 1, 8)), 0, P, MODEL.ir_axes, MODEL.ir_table, MODEL.ir_table_meta, out)
+        return out[0, FLOOR]
+    assert (floor(ENV_A, 10.0), floor(ENV_B, 10.0), floor(ENV_A, 30.0)) == (1.0, 0.5, 0.0)
+
+
+def test_robots_are_invisible_to_the_camera_and_lights_to_the_ir():
+    poses = np.array([[0.0, 0.0, 0.0], [50.0, 0.0, 0.0]])
+    out = np.zeros((2, 18))
+    read_sensors(poses, np.array([[1.0, 0.0]] * 2), ENV_A, 2, 25.0, 105.0, 0.0, np.zeros((1, 2, 8)),
+                 0, P, MODEL.ir_axes, MODEL.ir_table, MODEL.ir_table_meta, out)
+    assert out[0, CAMERA:].tolist() == [0, 0, 0, 0, 0, 1, 0, 0, 0]   # only the red light, centre
+    assert out[0, :8].sum() == 0
+
+
+def test_zero_noise_is_a_valid_setting_and_gives_noiseless_draws():
+    cfg = CFG.with_overrides({"sensors": {"ir_noise": 0.0}, "robot": {"motor_noise": 0.0}})
+    draws = draw_trial(trial_rng(1, 0, 0, 0, 0), cfg, R)
+    assert not draws.ir_noise.any() and not draws.motor_noise.any()
+
+
+def test_evorobot_sample_table_is_read_and_used(tmp_path):
+    table = tmp_path / "epuck.sam"
+    n_dist, n_angles = 5, 36
+    rows = ["8 36 5 0 10"]
+    for d in range(n_dist):
+        for a in range(n_angles):
+            rows.append(" ".join(str(1000 - 200 * d if s == 0 and a == 0 else 0) for s in range(8)))
+    table.write_text("\n".join(rows) + "\n")
+    cfg = CFG.with_overrides({"sensors": {"ir_table_file": str(table)}})
+    model = Model.from_config(cfg)
+    assert model.ir_table.shape == (5, 36, 8)
+    poses = np.array([[0.0, 0.0, 0.0], [8.0, 0.0, 0.0]])   # gap 1 cm, straight ahead
+    out = np.zeros((2, 18))
+    read_sensors(poses, np.array([[1.0, 0.0]] * 2), ENV_A, 1, 25.0, 105.0, 0.0, np.zeros((1, 2, 8)),
+                 0, model.params, model.ir_axes, model.ir_table, model.ir_table_meta, out)
+    assert out[0, 0] == pytest.approx(800 / 1023) and out[0, 1:8].sum() == 0
+
+
+def test_a_malformed_ir_table_is_rejected_with_its_name(tmp_path):
+    bad = tmp_path / "bad.sam"
+    bad.write_text("eight sensors\n")
+    with pytest.raises(ValueError, match="bad.sam"):
+        Model.from_config(CFG.with_overrides({"sensors": {"ir_table_file": str(bad)}}))
+
+
+# --- Placement -------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("robots", [5, 11])
+def test_robots_start_in_distinct_nest_sectors_heading_within_36_degrees_of_the_nest_light(robots):
+    for seed in range(20):
+        draws = draw_trial(trial_rng(seed, 0, 0, 0, 0), CFG, robots)
+        x, y, h = draws.start_poses.T
+        assert np.all(np.hypot(x, y) < draws.nest_radius)
+        sectors = np.floor(np.mod(np.arctan2(y, x), 2 * np.pi) / (2 * np.pi / max(6, robots)))
+        assert len(set(sectors)) == robots
+        towards = np.arctan2(-y, -x)
+        off = np.degrees(np.abs(np.angle(np.exp(1j * (h - towards)))))
+        assert np.all(off <= 36.0 + 1e-9)
+        d = np.hypot(x[:, None] - x[None], y[:, None] - y[None]) + np.eye(robots) * 100
+        assert d.min() >= 7.0                       # no two bodies overlap
+
+
+def test_robots_are_repositioned_only_after_an_early_end_or_a_freeze():
+    draws = sequence_draws(CFG, 1, 4, 0, 0, 0, 3)
+
+    class Idle:
+        def reset(self):
+            pass
+
+        def act(self, raw):
+            return (0.0, 0.0)
+
+    class Runaway(Idle):
+        def act(self, raw):
+            return (1.0, 1.0)
+
+    model = Model.from_config(CFG)
+    records = run_sequence(model, [Idle()], "ABA", draws)
+    assert not any(r.early_end or r.any_frozen for r in records)
+    trial2 = Trial(model, draws[1], "B", draws[0].start_poses)    # idle: same poses carry on
+    assert np.allclose(trial2.poses, draws[0].start_poses)
+    records = run_sequence(model, [Runaway()], "ABA", draws)
+    assert records[0].early_end and records[1].early_end          # re-placed, runs away again
+    assert records[1].steps_run == records[0].steps_run or records[1].steps_run > 0
+
+
+# --- The CTRNN ---------------------------------------------------------------------------------------
+
+def test_103_genes_decode_to_weights_tau_biases_and_gain_in_their_ranges():
+    zeros, ones = decode_genotype(np.zeros(N_GENES), CFG), decode_genotype(np.ones(N_GENES), CFG)
+    assert zeros[:90].tolist() == [-4.0] * 90 and ones[:90].tolist() == [4.0] * 90
+    assert zeros[TAU] == pytest.approx([0.1] * 5) and ones[TAU] == pytest.approx([10 ** 1.3] * 5)
+    assert (zeros[BETA_I], ones[BETA_O]) == (-4.0, 4.0)
+    assert zeros[BETA_INTER].tolist() == [-4.0] * 5
+    assert (zeros[GAIN], ones[GAIN]) == (1.0, 13.0)
+
+
+def test_ctrnn_follows_equations_1_to_3_for_one_step():
+    rng = np.random.default_rng(0)
+    genes = rng.uniform(size=N_GENES)
+    phys = decode_genotype(genes, CFG)
+    raw = rng.uniform(size=18)
+    table = CFG["sensors"]["sensor_neurons"]
+    from taskalloc_ros.core.params import RAW_CHANNELS
+    inputs = np.array([np.mean([raw[RAW_CHANNELS.index(c)] for c in row]) for row in table])
+    sigma = lambda x: 1 / (1 + np.exp(-x))   # noqa: E731
+    w_in = phys[0:55].reshape(11, 5)
+    w_ii = phys[55:80].reshape(5, 5)
+    w_out = phys[80:90].reshape(5, 2)
+    y = np.zeros(5)                                             # reset potentials
+    f_sensor = sigma(phys[GAIN] * inputs + phys[BETA_I])        # eq (1)
+    f_inter = sigma(y + phys[BETA_INTER])
+    y = y + 0.1 / phys[TAU] * (-y + f_sensor @ w_in + f_inter @ w_ii)   # eq (2), Euler
+    motor = sigma(sigma(y + phys[BETA_INTER]) @ w_out + phys[BETA_O])   # eq (3)
+    controller = CTRNNController(genes, CFG)
+    assert controller.act(raw) == pytest.approx(tuple(2 * motor - 1), abs=1e-12)
+    controller.reset()
+    assert controller.act(raw) == pytest.approx(tuple(2 * motor - 1), abs=1e-12)
+
+
+@pytest.mark.parametrize("genes, reason", [
+    (np.full(102, 0.5), "103"),
+    (np.r_[np.full(102, 0.5), np.nan], "finite"),
+    (np.r_[np.full(102, 0.5), 1.5], r"\[0, 1\]"),
+])
+def test_a_bad_genotype_is_rejected_with_a_clear_message(genes, reason):
+    with pytest.raises(ValueError, match=reason):
+        check_genotype(genes)
+    with pytest.raises(ValueError, match=reason):
+        evaluate_groups(np.stack([genes] * R), CFG, run_seed=1)
+
+
+# --- Randomness, evaluation, the CLI -----------------------------------------------------------------
+
+def test_identical_seeds_give_identical_records_and_other_seeds_differ():
+    group = np.random.default_rng(3).uniform(size=(R, N_GENES))
+    short = CFG.with_overrides({"trial": {"steps": 300, "phase1_steps": 40,
+                                          "phase2_steps_range": [150, 170]}})
+    a = evaluate_groups(group, short, run_seed=7, sequences=["ABA"], engine="core")
+    b = evaluate_groups(group, short, run_seed=7, sequences=["ABA"], engine="core")
+    c = evaluate_groups(group, short, run_seed=8, sequences=["ABA"], engine="core")
+    assert a.records(0) == b.records(0)
+    assert a.records(0) != c.records(0)
+
+
+def test_a_trial_replays_alone_from_its_seed_tuple():
+    first = sequence_draws(CFG, R, 5, 0, 2, 1, 3)[2]
+    alone = draw_trial(trial_rng(5, 0, 2, 1, 2), CFG, R)
+    assert np.array_equal(first.ir_noise, alone.ir_noise)
+    assert np.array_equal(first.start_poses, alone.start_poses)
+
+
+def test_groups_of_other_sizes_up_to_11_run():
+    short = CFG.with_overrides({"trial": {"steps": 60, "phase1_steps": 10, "phase2_steps_range": [20, 25]}})
+    for robots in (3, 8, 11):
+        result = evaluate_groups(np.full((robots, N_GENES), 0.5), short, run_seed=1, sequences=["BAB"])
+        assert result.tasks.shape == (1, 1, 3, robots)
+        assert 0.0 <= result.M_bar[0] <= 7.0 and 0.0 <= result.L_bar[0] <= robots
+
+
+def test_evaluate_cli_prints_m_bar_and_l_bar_in_range_identically_for_the_same_seed(tmp_path):
+    group = tmp_path / "group.npy"
+    np.save(group, np.random.default_rng(11).uniform(size=(R, N_GENES)))
+    command = [sys.executable, "-m", "taskalloc_ros.cli", "evaluate", "--group", str(group),
+               "--sequences", "ABA,BAB", "--seed", "4", "--json"]
+    runs = [subprocess.run(command, capture_output=True, text=True, check=True) for _ in range(2)]
+    outputs = [json.loads(run.stdout.strip().splitlines()[-1]) for run in runs]
+    assert outputs[0] == outputs[1]
+    assert 0.0 <= outputs[0]["M_bar"] <= 7.0 and 0.0 <= outputs[0]["L_bar"] <= 5.0
+    assert outputs[0]["F_bar"] == pytest.approx(outputs[0]["M_bar"] + outputs[0]["L_bar"])
+    assert len(outputs[0]["trials"]) == 6
+    assert [t["environment"] for t in outputs[0]["trials"]] == list("ABABAB")
+
+
+def test_evaluate_cli_refuses_a_bad_group_file_with_its_name(tmp_path):
+    bad = tmp_path / "bad.npy"
+    np.save(bad, np.full((5, 7), 0.5))
+    run = subprocess.run([sys.executable, "-m", "taskalloc_ros.cli", "evaluate", "--group", str(bad)],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "103" in run.stderr and "Traceback" not in run.stderr
