@@ -320,6 +320,28 @@ postevaluation:
     description: Scalability test adds clones of the most plastic agent up to this group size.
     min: 5
     max: 11
+  trajectory_sequences_per_type:
+    default: 40
+    description: "Figure 5 re-evaluates every generation's best group(s) on this many ABA + as many BAB held-out t-sequences (0 = plot the scores evolution gave them)."
+    min: 0
+  trajectory_every:
+    default: 1
+    description: Figure 5 re-evaluates the best group(s) of every this many generations (and the last one).
+    min: 1
+  showcase_threshold:
+    default: 0.8
+    description: "[open point] Figures 6-7 show, per condition, the run whose best group scores M_bar above this fraction of 7 and whose most plastic agent is the most plastic (else the best group)."
+    min: 0.0
+    max: 1.0
+  homogeneous_best_shown:
+    default: 2000
+    description: Figure 4 shows the best this many homogeneous groups of each condition (all runs pooled), as the paper's best 2000.
+    min: 1
+  histogram_bin_percent:
+    default: 5
+    description: "[open point] Width of the bins (percent of M_bar = 7) of the histograms of Figures 3 and 4."
+    min: 1
+    max: 50
 
 graph:
   step_timeout_s:
@@ -346,6 +368,21 @@ graph:
     default: 5
     description: Publish /world/markers every this many steps.
     min: 1
+  max_stalled_steps:
+    default: 5
+    description: A trial is faulted when one robot stalls (no answer within step_timeout_s) this many steps in a row.
+    min: 1
+  resend_after_s:
+    default: 0.25
+    description: The simulator re-publishes a step's sensor message to robots that have not answered it after this long (lost first messages).
+    min: 0.001
+  compiled:
+    default: true
+    description: Nodes run the core's per-step functions compiled with numba (same numbers as the plain core, about 15x faster).
+  executor:
+    default: events
+    description: rclpy executor of the graph's nodes (events = rclpy.experimental.EventsExecutor, the fast one).
+    choices: [events, single_threaded]
 
 study:
   conditions:

@@ -1,4 +1,6 @@
 # The result of one trial.
+# The request_id of the StartTrial call that began it (empty if none).
+string request_id
 uint64 run_seed
 # Random stream of the seed tuple (0 evolution, 1 post-evaluation, 2 demo).
 uint32 stream

@@ -36,14 +36,22 @@ def wrap_angle(angle):
 
 
 @jitable
-def ir_response(gap, cos_delta, p):
-    """Return one obstacle's contribution to one IR sensor (parametric e-puck model)."""
-    if gap >= p.ir_range or cos_delta <= p.ir_cos_aperture:
+def ir_distance_factor(gap, p):
+    """Return (1 - gap / ir_range)^2 / (1 - cos(aperture)), or 0 beyond the IR range."""
+    if gap >= p.ir_range:
         return 0.0
     if gap < 0.0:
         gap = 0.0
     closeness = 1.0 - gap / p.ir_range
-    return closeness * closeness * (cos_delta - p.ir_cos_aperture) / (1.0 - p.ir_cos_aperture)
+    return closeness * closeness / (1.0 - p.ir_cos_aperture)
+
+
+@jitable
+def ir_response(gap, cos_delta, p):
+    """Return one obstacle's contribution to one IR sensor (parametric e-puck model)."""
+    if cos_delta <= p.ir_cos_aperture:
+        return 0.0
+    return ir_distance_factor(gap, p) * (cos_delta - p.ir_cos_aperture)
 
 
 @jitable_arrays
@@ -85,15 +93,21 @@ def read_ir(poses, trig, axes, noise, k, p, table, table_meta, out):
                 continue
             distance = math.sqrt(d2)
             gap = distance - 2.0 * p.body_radius
-            forward = (dx * cos_h + dy * sin_h) / distance   # obstacle direction, robot frame
-            left = (dy * cos_h - dx * sin_h) / distance
+            inverse = 1.0 / distance
+            forward = (dx * cos_h + dy * sin_h) * inverse   # obstacle direction, robot frame
+            left = (dy * cos_h - dx * sin_h) * inverse
             if p.use_ir_table:
                 bearing = math.atan2(left, forward)
                 for s in range(N_IR):
                     out[r, s] += ir_table_response(gap, bearing, s, table, table_meta)
-            else:
-                for s in range(N_IR):
-                    out[r, s] += ir_response(gap, forward * axes[s, 0] + left * axes[s, 1], p)
+                continue
+            factor = ir_distance_factor(gap, p)   # ir_response, its distance part hoisted
+            if factor == 0.0:
+                continue
+            for s in range(N_IR):
+                cos_delta = forward * axes[s, 0] + left * axes[s, 1]
+                if cos_delta > p.ir_cos_aperture:
+                    out[r, s] += factor * (cos_delta - p.ir_cos_aperture)
         for s in range(N_IR):
             value = min(out[r, s], 1.0) + noise[k, r, s]
             out[r, s] = min(max(value, 0.0), 1.0)

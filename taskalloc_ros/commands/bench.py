@@ -1,0 +1,74 @@
+"""`taskalloc bench`: measure the batch engine (speed, compile, memory) and the node graph."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+
+from ..core.config import ConfigError, load_config
+
+NAME = "bench"
+HELP = "benchmark the batch engine and the node graph; print one JSON line per benchmark"
+WHICH = ("engine", "memory", "graph", "all")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("which", nargs="?", choices=WHICH, default="all",
+                        help="engine: clonal-generation speed vs the core, compile time; memory: "
+                             "resident memory over consecutive generations; graph: the ROS 2 "
+                             "node graph; all (default): each in turn")
+    parser.add_argument("--config", action="append", default=[],
+                        help="config overlay (repeatable; applied in order over default.yaml)")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="engine: generations timed (the median is reported)")
+    parser.add_argument("--generations", type=int, default=50,
+                        help="memory: consecutive generation-sized evaluations")
+    parser.add_argument("--threads", type=int, default=None,
+                        help="engine threads (default: config engine.threads; 0 = all cores)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the genotypes and trials")
+    parser.add_argument("--no-compile", action="store_true",
+                        help="engine: skip measuring the first-run compile time")
+
+
+def run_graph_benchmark(configs: list[str]) -> int:
+    """Run taskalloc_ros.graph.bench:main() if that module exists; return its exit code."""
+    try:
+        module = importlib.import_module("taskalloc_ros.graph.bench")
+    except ModuleNotFoundError as error:
+        if error.name not in ("taskalloc_ros.graph", "taskalloc_ros.graph.bench"):
+            raise
+        print("taskalloc bench: graph benchmark not available (no taskalloc_ros.graph.bench); "
+              "skipped", file=sys.stderr)
+        return 0
+    try:
+        argv = [word for path in configs for word in ("--config", path)]
+        return int(module.main(argv) or 0)
+    except SystemExit as stop:
+        return stop.code if isinstance(stop.code, int) else 1
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.repeats < 1 or args.generations < 1:
+        print("taskalloc bench: --repeats and --generations must be at least 1", file=sys.stderr)
+        return 2
+    try:
+        cfg = load_config(*args.config)
+        if args.threads is not None:
+            cfg = cfg.with_overrides({"engine": {"threads": args.threads}}, source="--threads")
+    except ConfigError as error:
+        print(f"taskalloc bench: {error}", file=sys.stderr)
+        return 2
+    from ..engine import bench
+
+    code = 0
+    if args.which in ("engine", "all"):
+        print(json.dumps(bench.engine_benchmark(cfg, repeats=args.repeats, seed=args.seed,
+                                                compile_time=not args.no_compile)), flush=True)
+    if args.which in ("memory", "all"):
+        print(json.dumps(bench.memory_benchmark(cfg, generations=args.generations,
+                                                seed=args.seed)), flush=True)
+    if args.which in ("graph", "all"):
+        code = run_graph_benchmark(args.config)
+    return code

@@ -1,0 +1,257 @@
+"""Process management for the graph: start nodes as processes (or in one), stop them cleanly.
+
+`ros2 launch` is not installable from PyPI, so `taskalloc launch` (and the tests, the
+benchmark and `replay_group`) start the same graph as launch/swarm.launch.py with this
+module: each node is `python -m taskalloc_ros.nodes.<node> --ros-args ...` with a
+parameters file. Stopping sends SIGINT (the nodes shut down cleanly), then SIGTERM, then
+SIGKILL to whatever is left. No rclpy import at module level.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from .contract import robot_namespace
+
+
+@dataclass
+class NodeSpec:
+    """One node to start: its module (taskalloc_ros.nodes.<node>), namespace and parameters."""
+
+    label: str
+    node: str
+    namespace: str = ""
+    params: dict = field(default_factory=dict)
+
+
+def graph_specs(*, robots: int, config_file: str, controllers: str = "ctrnn",
+                manager: dict | None = None, group_file: str = "",
+                simulator: dict | None = None) -> list[NodeSpec]:
+    """Return the graph's nodes: simulator, one controller per robot (ctrnn), the manager."""
+    common = {"config": [config_file], "robots": robots}
+    specs = [NodeSpec("simulator", "simulator", params={**common, **(simulator or {})})]
+    if controllers in ("ctrnn", "rule_based"):
+        node = "controller" if controllers == "ctrnn" else "rule_based_controller"
+        for r in range(robots):
+            params = {"config": [config_file]}
+            if group_file and controllers == "ctrnn":
+                params["genotype_file"] = group_file
+            specs.append(NodeSpec(robot_namespace(r), node, f"/{robot_namespace(r)}", params))
+    elif controllers != "external":
+        raise ValueError(f"controllers must be ctrnn, rule_based or external, got {controllers!r}")
+    if manager is not None:
+        specs.append(NodeSpec("evolution_manager", "evolution_manager",
+                              params={**common, **manager}))
+    return specs
+
+
+def node_command(spec: NodeSpec, params_file: str) -> list[str]:
+    """Return the command line that runs one node."""
+    cmd = [sys.executable, "-m", f"taskalloc_ros.nodes.{spec.node}", "--ros-args",
+           "--params-file", params_file]
+    if spec.namespace:
+        cmd += ["-r", f"__ns:={spec.namespace}"]
+    return cmd
+
+
+def write_params(spec: NodeSpec, folder: Path) -> str:
+    """Write a node's parameters file (the /** wildcard) and return its path."""
+    path = folder / f"{spec.label}.params.yaml"
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": spec.params}}), encoding="utf-8")
+    return str(path)
+
+
+class ProcessGraph:
+    """Nodes running as child processes (a context manager that stops them all on exit)."""
+
+    def __init__(self, folder: str | Path | None = None, *, log_dir: str | Path | None = None,
+                 env: dict | None = None):
+        self._tmp = None if folder else tempfile.TemporaryDirectory(prefix="taskalloc-graph-")
+        self.folder = Path(folder or self._tmp.name)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.log_dir = Path(log_dir) if log_dir else None
+        self.env = dict(os.environ if env is None else env)
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.specs: dict[str, NodeSpec] = {}
+
+    def start(self, spec: NodeSpec) -> subprocess.Popen:
+        """Start one node (in a session of its own: Ctrl-C reaches it through `stop`)."""
+        out = None
+        if self.log_dir is not None:
+            self.log_dir.mkdir(parents=True, exist_ok=True)
+            out = open(self.log_dir / f"{spec.label}.log", "ab")
+        proc = subprocess.Popen(node_command(spec, write_params(spec, self.folder)),
+                                env=self.env, stdout=out, stderr=subprocess.STDOUT if out else None,
+                                start_new_session=True)
+        if out is not None:
+            out.close()
+        self.procs[spec.label], self.specs[spec.label] = proc, spec
+        return proc
+
+    def start_all(self, specs) -> None:
+        warm_up_compiled()  # compile once here: the nodes then load numba's cache
+        for spec in specs:
+            self.start(spec)
+
+    def restart(self, label: str) -> subprocess.Popen:
+        """Start a node again with the same parameters (after it died or was stopped)."""
+        return self.start(self.specs[label])
+
+    def kill(self, label: str, sig: int = signal.SIGKILL) -> None:
+        """Send a signal to one node (SIGKILL: it dies without a word, as in a crash)."""
+        proc = self.procs[label]
+        if proc.poll() is None:
+            proc.send_signal(sig)
+            if sig == signal.SIGKILL:
+                proc.wait()
+
+    def wait(self, label: str, timeout: float | None = None) -> int:
+        return self.procs[label].wait(timeout)
+
+    def stop_all(self, grace_s: float = 5.0) -> dict:
+        """Stop every node: SIGINT, then SIGTERM, then SIGKILL; return {label: exit code}."""
+        for sig, wait_s in ((signal.SIGINT, grace_s), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0)):
+            alive = [p for p in self.procs.values() if p.poll() is None]
+            for proc in alive:
+                try:
+                    os.killpg(proc.pid, sig)
+                except ProcessLookupError:
+                    pass
+            deadline = time.monotonic() + wait_s
+            for proc in alive:
+                try:
+                    proc.wait(max(0.0, deadline - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    pass
+        return {label: p.returncode for label, p in self.procs.items()}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.stop_all()
+        if self._tmp is not None:
+            self._tmp.cleanup()
+
+
+def warm_up_compiled() -> None:
+    """Compile (or load from numba's cache) the step functions the nodes use."""
+    from .compiled import warm_up
+
+    warm_up()
+
+
+def write_config(cfg, folder: str | Path) -> str:
+    """Write the resolved config as one overlay file the nodes load; return its path."""
+    path = Path(folder) / "config.yaml"
+    path.write_text(cfg.dump_yaml(), encoding="utf-8")
+    return str(path)
+
+
+class _Interrupted(Exception):
+    pass
+
+
+def run_launch(specs, *, folder=None, wait_for: str = "evolution_manager",
+               log_dir=None) -> int:
+    """Start the nodes; wait for `wait_for` to exit (or Ctrl-C / SIGTERM); stop every node.
+
+    Returns `wait_for`'s exit code (130 after Ctrl-C).
+    """
+    def on_signal(_sig, _frame):
+        raise _Interrupted()
+
+    previous = signal.signal(signal.SIGTERM, on_signal)
+    code = 0
+    with ProcessGraph(folder, log_dir=log_dir) as graph:
+        try:
+            graph.start_all(specs)
+            if wait_for in graph.procs:
+                code = graph.wait(wait_for)
+            else:
+                while all(p.poll() is None for p in graph.procs.values()):
+                    time.sleep(0.2)
+        except (KeyboardInterrupt, _Interrupted):
+            code = 130
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+            graph.stop_all()
+    return code
+
+
+def compose_nodes(context, config_file: str, *, robots: int, controllers: str = "ctrnn",
+                  group=None, simulator: dict | None = None) -> list:
+    """Create the simulator and the controller nodes in this process (not spun)."""
+    from rclpy.parameter import Parameter
+
+    from ..nodes.controller import ControllerNode
+    from ..nodes.rule_based_controller import RuleBasedControllerNode
+    from ..nodes.simulator import SimulatorNode
+
+    def params(d):
+        return [Parameter(k, value=v) for k, v in d.items()]
+
+    nodes = [SimulatorNode(context=context, parameter_overrides=params(
+        {"config": [config_file], "robots": robots, **(simulator or {})}))]
+    if controllers == "external":
+        return nodes
+    for r in range(robots):
+        if controllers == "rule_based":
+            nodes.append(RuleBasedControllerNode(context=context, namespace=robot_namespace(r)))
+            continue
+        p = {"config": [config_file]}
+        if group is not None:
+            p["genotype"] = [float(x) for x in group[r]]
+        nodes.append(ControllerNode(context=context, namespace=robot_namespace(r),
+                                    parameter_overrides=params(p)))
+    return nodes
+
+
+def run_single_process(cfg, *, robots: int, controllers: str, manager: dict | None,
+                       group=None) -> int:
+    """Compose every node in one process and one executor; return the manager's exit code."""
+    from . import runtime  # DDS defaults before rclpy
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.parameter import Parameter
+
+    from ..nodes.evolution_manager import EvolutionManagerNode
+
+    tmp = tempfile.TemporaryDirectory(prefix="taskalloc-graph-")
+    config_file = write_config(cfg, tmp.name)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    nodes, executor, code = [], None, 0
+    try:
+        nodes = compose_nodes(context, config_file, robots=robots, controllers=controllers,
+                              group=group)
+        executor = runtime.make_executor(cfg["graph"]["executor"], context=context)
+        for node in nodes:
+            executor.add_node(node)
+        if manager is not None:
+            mgr = EvolutionManagerNode(context=context, parameter_overrides=[
+                Parameter(k, value=v) for k, v in
+                {"config": [config_file], "robots": robots, **manager}.items()])
+            nodes.append(mgr)
+            executor.add_node(mgr)
+            code = mgr.run(executor)
+        else:
+            runtime.spin_forever(executor, context)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 130
+    finally:
+        if executor is not None:
+            executor.shutdown()
+        for node in nodes:
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)
+        tmp.cleanup()
+    return code

@@ -1,0 +1,98 @@
+"""/world/markers: nest, lights, arena limit and robots as a MarkerArray (metres, frame 'world').
+
+Marker ids are fixed (see the constants) so that tools (and `taskalloc render`) can read a
+recorded picture back: robot r is the CYLINDER with id ROBOT_ID0 + r; its orientation is its
+heading.
+"""
+from __future__ import annotations
+
+import math
+
+from geometry_msgs.msg import Point
+from visualization_msgs.msg import Marker, MarkerArray
+
+FRAME = "world"
+NEST_ID, GREEN_ID, RED_ID, LIMIT_ID, LABEL_ID, ROBOT_ID0, HEADING_ID0 = 0, 1, 2, 3, 4, 100, 200
+CM = 0.01
+NEST_GREY = {"A": 0.35, "B": 0.75}  # dark grey in Env A, light grey in Env B
+
+
+def _marker(mid, kind, stamp, ns):
+    m = Marker()
+    m.header.frame_id = FRAME
+    m.header.stamp = stamp
+    m.ns, m.id, m.type, m.action = ns, mid, kind, Marker.ADD
+    m.pose.orientation.w = 1.0
+    m.color.a = 1.0
+    return m
+
+
+def _color(m, r, g, b, a=1.0):
+    m.color.r, m.color.g, m.color.b, m.color.a = float(r), float(g), float(b), float(a)
+
+
+def status_label(group: int, sequence: int, trial_index: int, environment: str, phase: int,
+                 step: int) -> str:
+    """Return the status text shown above the arena (and parsed back by the renderer)."""
+    return (f"group {group} sequence {sequence} trial {trial_index} | Env {environment} | "
+            f"phase {phase} | step {step}")
+
+
+def world_markers(trial, stamp, body_radius_cm: float, arena_limit_cm: float,
+                  label: str = "") -> MarkerArray:
+    """Return the picture of a core Trial at its current step (label: the status text)."""
+    d, out = trial.draws, MarkerArray()
+    green, red = trial.lights
+    nest = _marker(NEST_ID, Marker.CYLINDER, stamp, "nest")
+    nest.scale.x = nest.scale.y = 2 * d.nest_radius * CM
+    nest.scale.z = 0.001
+    grey = NEST_GREY[trial.environment]
+    _color(nest, grey, grey, grey)
+    out.markers.append(nest)
+    for mid, (x, y), on, rgb in ((GREEN_ID, (0.0, 0.0), green, (0, 1, 0)),
+                                 (RED_ID, (d.light_x, d.light_y), red, (1, 0, 0))):
+        light = _marker(mid, Marker.SPHERE, stamp, "lights")
+        light.pose.position.x, light.pose.position.y, light.pose.position.z = x * CM, y * CM, 0.06
+        light.scale.x = light.scale.y = light.scale.z = 0.05
+        _color(light, *rgb, 1.0 if on else 0.25)
+        out.markers.append(light)
+    limit = _marker(LIMIT_ID, Marker.LINE_STRIP, stamp, "arena")
+    limit.scale.x = 0.005
+    cx, cy = 0.5 * d.light_x, 0.5 * d.light_y
+    for k in range(65):
+        a = 2 * math.pi * k / 64
+        limit.points.append(Point(x=(cx + arena_limit_cm * math.cos(a)) * CM,
+                                  y=(cy + arena_limit_cm * math.sin(a)) * CM, z=0.0))
+    _color(limit, 0.5, 0.5, 0.5, 0.6)
+    out.markers.append(limit)
+    if label:
+        text = _marker(LABEL_ID, Marker.TEXT_VIEW_FACING, stamp, "status")
+        text.pose.position.x, text.pose.position.y, text.pose.position.z = cx * CM, cy * CM, 0.3
+        text.scale.z = 0.08
+        text.text = label
+        out.markers.append(text)
+    for r in range(trial.robots):
+        x, y, h = trial.poses[r]
+        robot = _marker(ROBOT_ID0 + r, Marker.CYLINDER, stamp, "robots")
+        robot.pose.position.x, robot.pose.position.y, robot.pose.position.z = x * CM, y * CM, 0.02
+        robot.pose.orientation.z, robot.pose.orientation.w = math.sin(h / 2), math.cos(h / 2)
+        robot.scale.x = robot.scale.y = 2 * body_radius_cm * CM
+        robot.scale.z = 0.04
+        if trial.frozen[r]:
+            _color(robot, 0.4, 0.4, 0.4)
+        else:
+            _color(robot, 0.1, 0.3, 0.9)
+        robot.text = f"robot_{r}"
+        out.markers.append(robot)
+    return out
+
+
+def poses_from_markers(markers) -> dict:
+    """Return {robot: (x_cm, y_cm, heading, frozen)} from a (decoded) MarkerArray."""
+    out = {}
+    for m in markers:
+        if ROBOT_ID0 <= m.id < HEADING_ID0:
+            q = m.pose.orientation
+            out[m.id - ROBOT_ID0] = (m.pose.position.x / CM, m.pose.position.y / CM,
+                                     2 * math.atan2(q.z, q.w), m.color.b < 0.5)
+    return out

@@ -1,0 +1,125 @@
+"""rclpy plumbing shared by the nodes and tools: executors, spinning, parameters with descriptors."""
+from __future__ import annotations
+
+import time
+
+from .. import ros_env
+
+ros_env.apply_defaults()
+
+import rclpy  # noqa: E402
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
+from rclpy.exceptions import ParameterUninitializedException  # noqa: E402
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+
+from ..core.config import load_config  # noqa: E402
+
+EXECUTORS = ("events", "single_threaded")
+
+
+def make_executor(kind: str = "events", context=None):
+    """Return an executor: 'events' (rclpy.experimental.EventsExecutor) or 'single_threaded'."""
+    if kind == "events":
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:  # older rclpy: no EventsExecutor
+            return SingleThreadedExecutor(context=context)
+        return EventsExecutor(context=context)
+    if kind == "single_threaded":
+        return SingleThreadedExecutor(context=context)
+    raise ValueError(f"executor must be one of {EXECUTORS}, got {kind!r}")
+
+
+def spin_until(executor, predicate, timeout_s: float, step_s: float = 0.05) -> bool:
+    """Spin `executor` until predicate() is true or `timeout_s` passes; return predicate().
+
+    Raises ExternalShutdownException when the context shuts down (Ctrl-C) meanwhile.
+    """
+    deadline = time.monotonic() + timeout_s
+    while not predicate():
+        if not executor.context.ok():
+            raise ExternalShutdownException()
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return bool(predicate())
+        executor.spin_once(timeout_sec=min(step_s, left))
+    return True
+
+
+def spin_forever(executor, context=None) -> None:
+    """Spin until the context shuts down (Ctrl-C).
+
+    A loop of spin_once: EventsExecutor.spin() of rclpy 7.1 busy-loops without serving
+    services or noticing Ctrl-C when run this way; spin_once serves everything.
+    """
+    context = context or rclpy.get_default_context()
+    while context.ok():
+        executor.spin_once(timeout_sec=0.2)
+
+
+def run_node(node_factory, args=None) -> int:
+    """Init rclpy, build the node, spin it with its executor (node.executor_kind), clean up.
+
+    Ctrl-C and an external shutdown end quietly. A node may define `run(executor) -> int`
+    to drive the executor itself (the manager does); its result is the exit code.
+    """
+    rclpy.init(args=args)
+    node, executor, code = None, None, 0
+    try:
+        node = node_factory()
+        executor = make_executor(getattr(node, "executor_kind", "events"))
+        executor.add_node(node)
+        if hasattr(node, "run"):
+            code = int(node.run(executor) or 0)
+        else:
+            spin_forever(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 130 if hasattr(node, "run") else 0
+    finally:
+        for _ in range(3):  # a late KeyboardInterrupt must not skip the clean-up
+            try:
+                if executor is not None:
+                    executor.shutdown()
+                if node is not None:
+                    node.destroy_node()
+                rclpy.try_shutdown()
+                break
+            except KeyboardInterrupt:
+                continue
+    return code
+
+
+def declare(node, name: str, default, description: str, *, low=None, high=None,
+            read_only: bool = True, array_of: str | None = None):
+    """Declare a parameter with a descriptor (description, range, read-only); return its value.
+
+    An empty list default needs `array_of` ('string' or 'double') to give the parameter a type.
+    """
+    from rclpy.parameter import Parameter
+
+    descriptor = ParameterDescriptor(description=description, read_only=read_only)
+    if (low is not None or high is not None) and not isinstance(default, bool):
+        if isinstance(default, int):
+            descriptor.integer_range = [IntegerRange(
+                from_value=int(low if low is not None else -2**62),
+                to_value=int(high if high is not None else 2**62), step=1)]
+        elif isinstance(default, float):
+            descriptor.floating_point_range = [FloatingPointRange(
+                from_value=float(low if low is not None else -1e300),
+                to_value=float(high if high is not None else 1e300), step=0.0)]
+    if array_of is not None:
+        kind = {"string": Parameter.Type.STRING_ARRAY, "double": Parameter.Type.DOUBLE_ARRAY}[array_of]
+        descriptor.dynamic_typing = False
+        node.declare_parameter(name, list(default) if default else kind, descriptor)
+        try:
+            return list(node.get_parameter(name).value)
+        except ParameterUninitializedException:
+            return []
+    return node.declare_parameter(name, default, descriptor).value
+
+
+def declare_config(node):
+    """Declare the `config` parameter (overlay files over default.yaml) and return the Config."""
+    paths = declare(node, "config", [], "Config overlay files, applied in order over default.yaml.",
+                    array_of="string")
+    return load_config(*[p for p in paths if p])
