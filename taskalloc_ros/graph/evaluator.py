@@ -26,7 +26,9 @@ class LiveGraph:
     """A running graph (its nodes in child processes, or in this process) and a client on it."""
 
     def __init__(self, cfg: Config, *, robots: int | None = None, processes: bool = True,
-                 controllers: str = "ctrnn", group=None, log_dir=None, simulator=None):
+                 controllers: str = "ctrnn", group=None, log_dir=None, simulator=None,
+                 private: bool = False):
+        """Start the graph; private=True puts it on a ROS domain of its own (graph.domains)."""
         from . import runtime
         import rclpy
 
@@ -35,8 +37,15 @@ class LiveGraph:
         self.cfg, self.robots = cfg, int(robots or cfg["trial"]["robots"])
         self._tmp = tempfile.TemporaryDirectory(prefix="taskalloc-graph-")
         config_file = launcher.write_config(cfg, self._tmp.name)
+        self.claim, env = None, None
+        if private:
+            from .domains import claim_domain
+
+            self.claim = claim_domain()
+            env = dict(os.environ, ROS_DOMAIN_ID=str(self.claim.domain))
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        rclpy.init(context=self.context,
+                   domain_id=self.claim.domain if self.claim else None)
         self.executor = runtime.make_executor(cfg["graph"]["executor"], context=self.context)
         self.nodes, self.processes = [], None
         if processes:
@@ -46,7 +55,7 @@ class LiveGraph:
 
                 group_file = f"{self._tmp.name}/group.npy"
                 np.save(group_file, np.asarray(group, dtype=np.float64))
-            self.processes = launcher.ProcessGraph(self._tmp.name, log_dir=log_dir)
+            self.processes = launcher.ProcessGraph(self._tmp.name, log_dir=log_dir, env=env)
             self.processes.start_all(launcher.graph_specs(
                 robots=self.robots, config_file=config_file, controllers=controllers,
                 group_file=group_file, simulator=simulator))
@@ -78,6 +87,8 @@ class LiveGraph:
         self.nodes = []
         rclpy.try_shutdown(context=self.context)
         self._tmp.cleanup()
+        if self.claim is not None:
+            self.claim.release()
 
     def __enter__(self):
         return self
@@ -101,11 +112,15 @@ atexit.register(close_graphs)
 def evaluate_groups_graph(groups, cfg: Config, *, run_seed: int, generation: int = 0,
                           stream: int = STREAM_EVOLUTION, sequences=None,
                           processes: bool = True) -> GroupEvaluation:
-    """Evaluate CTRNN groups (G, R, 103) on t-sequences through the live graph."""
+    """Evaluate CTRNN groups (G, R, 103) on t-sequences through the live graph.
+
+    The graph (on a ROS domain of its own) is started by the first call and kept for later
+    calls with the same config and group size.
+    """
     groups = as_groups(groups, cfg["trial"]["robots"])
     key = (cfg.fingerprint(), groups.shape[1], bool(processes))
     if key not in _GRAPHS:
         close_graphs()  # one graph at a time: two simulators would share the topics
-        _GRAPHS[key] = LiveGraph(cfg, robots=groups.shape[1], processes=processes)
+        _GRAPHS[key] = LiveGraph(cfg, robots=groups.shape[1], processes=processes, private=True)
     return _GRAPHS[key].evaluate(groups, run_seed=run_seed, generation=generation,
                                  stream=stream, sequences=sequences).evaluation

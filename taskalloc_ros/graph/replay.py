@@ -13,11 +13,13 @@ from .record import BagWriter, Recorder, default_topics
 
 def replay_group(group, cfg: Config, *, run_seed: int, sequences=("ABA",), out_dir,
                  processes: bool = True, stream: int = STREAM_DEMO, generation: int = 0,
-                 name: str = "replay", gif: bool = True, gif_every: int = 2) -> dict:
+                 name: str = "replay", gif: bool = True, gif_every: int = 3,
+                 private: bool = True) -> dict:
     """Run a group (R, 103) through the graph (nodes as separate processes by default).
 
     Writes OUT_DIR/NAME.mcap (every topic of the contract) and OUT_DIR/NAME.gif (rendered
-    from the recording); returns their paths, M_bar, L_bar, the per-trial records (with the
+    from the recording). The graph runs on a ROS domain of its own unless private=False (then
+    on the current one, where `taskalloc inspect` sees it). Returns their paths, M_bar, L_bar, the per-trial records (with the
     lockstep counters) and the seconds it took.
     """
     from .evaluator import LiveGraph
@@ -33,7 +35,7 @@ def replay_group(group, cfg: Config, *, run_seed: int, sequences=("ABA",), out_d
     mcap_path, gif_path = out_dir / f"{name}.mcap", out_dir / f"{name}.gif"
     bag = BagWriter(mcap_path)
     try:
-        with LiveGraph(cfg, robots=robots, processes=processes,
+        with LiveGraph(cfg, robots=robots, processes=processes, private=private,
                        log_dir=out_dir / f"{name}_logs") as graph:
             import rclpy
 

@@ -89,6 +89,17 @@ def run_node(node_factory, args=None) -> int:
     return code
 
 
+def guarded(node, callback):
+    """Wrap a callback so that the shutdown race (Ctrl-C while it runs) ends it quietly."""
+    def run(*args):
+        try:
+            return callback(*args)
+        except Exception:
+            if node.context.ok():
+                raise
+    return run
+
+
 def declare(node, name: str, default, description: str, *, low=None, high=None,
             read_only: bool = True, array_of: str | None = None):
     """Declare a parameter with a descriptor (description, range, read-only); return its value.

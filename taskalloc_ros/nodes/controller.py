@@ -40,7 +40,8 @@ class ControllerNode(Node):
         if genes or path:
             self.load(genes if genes else genotype_of(path, self.robot_id))
         self.wheels = self.create_publisher(WheelCommand, c.WHEELS, qos.WHEELS)
-        self.create_subscription(RobotSensors, c.SENSORS, self.on_sensors, qos.SENSORS)
+        self.create_subscription(RobotSensors, c.SENSORS, runtime.guarded(self, self.on_sensors),
+                                 qos.SENSORS)
         self.create_service(SetGenotype, c.SET_GENOTYPE, self.on_set_genotype)
         self.create_service(Trigger, c.RESET, self.on_reset)
 

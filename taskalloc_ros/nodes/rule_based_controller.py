@@ -28,7 +28,8 @@ class RuleBasedControllerNode(Node):
         self.rules = RuleBasedController(robot_id, role, in_a, in_b)
         self.robot_id = robot_id
         self.wheels = self.create_publisher(WheelCommand, c.WHEELS, qos.WHEELS)
-        self.create_subscription(RobotSensors, c.SENSORS, self.on_sensors, qos.SENSORS)
+        self.create_subscription(RobotSensors, c.SENSORS, runtime.guarded(self, self.on_sensors),
+                                 qos.SENSORS)
 
     def on_sensors(self, msg):
         left, right = self.rules.act(convert.raw_from_sensors(msg))

@@ -47,7 +47,8 @@ class SimulatorNode(Node):
                 RobotSensors, c.robot_topic(r, c.SENSORS), qos.SENSORS))
             self.sensor_msgs.append(convert.sensors_message(r, c.robot_namespace(r)))
             self.wheel_subs.append(self.create_subscription(
-                WheelCommand, c.robot_topic(r, c.WHEELS), partial(self.on_wheels, r), qos.WHEELS))
+                WheelCommand, c.robot_topic(r, c.WHEELS),
+                runtime.guarded(self, partial(self.on_wheels, r)), qos.WHEELS))
         self.fitness_pub = self.create_publisher(TrialFitness, c.FITNESS, qos.FITNESS)
         self.phase_pub = self.create_publisher(TrialPhase, c.PHASE, qos.PHASE)
         self.clock_pub = self.create_publisher(Clock, c.CLOCK, qos.CLOCK)
@@ -55,7 +56,8 @@ class SimulatorNode(Node):
         self.create_service(StartTrial, c.START_TRIAL, self.on_start_trial)
         self.create_service(Trigger, c.RESET_SIMULATOR, self.on_reset)
         self.create_service(PlaceRobots, c.PLACE_ROBOTS, self.on_place_robots)
-        self.create_timer(min(0.05, self.resend_after / 2, self.step_timeout / 4), self.on_watch)
+        self.create_timer(min(0.05, self.resend_after / 2, self.step_timeout / 4),
+                          runtime.guarded(self, self.on_watch))
         self.last_request, self.step_started, self.resends, self.phase = "", 0.0, 0, None
         self.publish_phase()
 
