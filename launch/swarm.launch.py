@@ -1,4 +1,4 @@
-"""The taskalloc_ros node graph for a full ROS 2 install (`ros2 launch taskalloc_ros swarm.launch.py`).
+"""The node graph for a full ROS 2 install: `ros2 launch taskalloc_ros swarm.launch.py`.
 
 Starts the simulator, one CTRNN controller per robot (in namespaces robot_0 .. robot_<R-1>) and
 the evolution_manager. It is the graph `taskalloc launch` starts from the venv, where `launch`

@@ -67,9 +67,9 @@ def test_colcon_installs_node_executables_where_ros2_run_looks(colcon_ws, node):
     assert exe.is_file() and os.access(exe, os.X_OK), sorted(exe.parent.glob("*"))
 
 
-def _sourced(ws, env, script):
+def _sourced(ws, env, script, timeout=60):
     return subprocess.run(["bash", "-c", f"source install/setup.bash && {script}"], cwd=ws,
-                          env=env, capture_output=True, text=True, timeout=60)
+                          env=env, capture_output=True, text=True, timeout=timeout)
 
 
 @pytest.mark.colcon
@@ -88,9 +88,14 @@ def test_colcon_install_imports_its_interfaces_when_sourced(colcon_ws):
 def test_colcon_installed_node_runs_and_stops_on_sigint(colcon_ws):
     ws, env, r = colcon_ws
     assert r.returncode == 0, "colcon build failed"
-    res = _sourced(ws, env, "timeout -s INT 3 install/taskalloc_ros/lib/taskalloc_ros/simulator;"
-                            " echo rc=$?")
+    # The node may first compile (or load) its numba step functions: wait until it says it has
+    # started, then send SIGINT as Ctrl-C would.
+    script = ("true; install/taskalloc_ros/lib/taskalloc_ros/simulator > node.log 2>&1 & pid=$!; "
+              "for i in $(seq 1 360); do grep -q 'simulator started' node.log && break; "
+              "kill -0 $pid 2>/dev/null || break; sleep 0.5; done; "
+              "kill -INT $pid; wait $pid; echo rc=$?; cat node.log")
+    res = _sourced(ws, env, script, timeout=240)
     out = res.stdout + res.stderr
     assert "simulator started" in out, out
     assert "Traceback" not in out, out
-    assert "rc=124" in out, out  # ended by the SIGINT of timeout, not crashed earlier
+    assert "rc=0" in out or "rc=130" in out, out  # ended by the SIGINT, cleanly

@@ -34,7 +34,8 @@ EXPECTED_FIELDS = {
         "fault_reason": "string", "steps_in_nest_phase1": "sequence<uint32>",
         "steps_in_nest_phase3": "sequence<uint32>", "task": "sequence<string>",
         "frozen": "sequence<boolean>", "stalled_steps": "sequence<uint32>",
-        "rejected_commands": "sequence<uint32>"},
+        "rejected_commands": "sequence<uint32>", "request_id": "string", "stream": "uint32",
+        "phase2_steps": "uint32", "clamped_commands": "sequence<uint32>"},
     "msg.TrialPhase": {
         "header": "std_msgs/Header", "step": "uint32", "sequence_index": "uint32",
         "trial_index": "uint32", "environment": "string", "phase": "uint8",
@@ -183,7 +184,7 @@ def test_package_xml_and_setup_py_agree_on_name_version_and_dependencies():
         {k for k in rosdep_of.values() if k}
     # the ROS dependencies are exactly these
     assert {k for k in exec_deps if not k.startswith("python3-")} == {
-        "rclpy", "std_msgs", "builtin_interfaces", "rosgraph_msgs", "visualization_msgs",
+        "rclpy", "std_msgs", "builtin_interfaces", "rosgraph_msgs", "rcl_interfaces", "visualization_msgs",
         "geometry_msgs", "taskalloc_msgs"}
     assert "python3-pytest" in deps.get("test_depend", [])
     assert "pytest" in kw["extras_require"]["test"]

@@ -1,6 +1,5 @@
-"""The topic contract across processes, inspecting it, plugging in controllers, `taskalloc launch`."""
+"""The topic contract across processes, inspect, plugging in controllers, `taskalloc launch`."""
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -11,7 +10,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from graph_helpers import SHORT, random_group, short_config  # noqa: E402
+from graph_helpers import SHORT, random_group  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.evaluate import evaluate_controllers, evaluate_groups  # noqa: E402

@@ -122,12 +122,14 @@ class BadController:
                                            left=left, right=right))
 
 
-def test_bad_wheel_commands_are_rejected_or_clamped_counted_and_never_crash_the_simulator(tmp_path):
+def test_bad_wheel_commands_are_rejected_or_clamped_counted_and_never_crash_the_simulator(
+        tmp_path):
     from taskalloc_ros.graph.evaluator import LiveGraph
     import rclpy
 
     cfg = short_config(graph=FAST_FAULTS)
-    with LiveGraph(cfg, processes=True, controllers="external", log_dir=tmp_path / "logs") as graph:
+    with LiveGraph(cfg, processes=True, controllers="external",
+                   log_dir=tmp_path / "logs") as graph:
         node = rclpy.create_node("bad_controllers", context=graph.context)
         bad = [BadController(node, r) for r in range(5)]
         graph.executor.add_node(node)
@@ -149,7 +151,6 @@ def test_bad_wheel_commands_are_rejected_or_clamped_counted_and_never_crash_the_
 def test_set_genotype_refuses_wrong_length_non_finite_and_out_of_range_genes_with_a_reason():
     from taskalloc_ros.graph import runtime
     import rclpy
-    from rclpy.parameter import Parameter
     from taskalloc_msgs.srv import SetGenotype
 
     from taskalloc_ros.nodes.controller import ControllerNode
@@ -185,3 +186,63 @@ def test_set_genotype_refuses_wrong_length_non_finite_and_out_of_range_genes_wit
         caller.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)
+
+
+def test_simulator_services_refuse_bad_requests_and_run_robots_without_controllers():
+    from taskalloc_ros.graph import runtime
+    import rclpy
+    from rclpy.parameter import Parameter
+    from taskalloc_msgs.msg import TrialFitness
+    from taskalloc_msgs.srv import PlaceRobots, StartTrial, Trigger
+
+    from taskalloc_ros.graph import qos
+    from taskalloc_ros.graph.launcher import write_config
+    from taskalloc_ros.nodes.simulator import SimulatorNode
+
+    import tempfile
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    folder = tempfile.TemporaryDirectory()
+    try:
+        sim = SimulatorNode(context=context, parameter_overrides=[
+            Parameter("config", value=[write_config(short_config(), folder.name)])])
+        caller = rclpy.create_node("caller", context=context)
+        executor = runtime.make_executor("events", context=context)
+        executor.add_node(sim)
+        executor.add_node(caller)
+        got = []
+        caller.create_subscription(TrialFitness, "/fitness", got.append, qos.FITNESS)
+
+        def call(srv, name, **fields):
+            client = caller.create_client(srv, name)
+            assert runtime.spin_until(executor, client.service_is_ready, 10)
+            future = client.call_async(srv.Request(**fields))
+            assert runtime.spin_until(executor, future.done, 10)
+            return future.result()
+
+        trial = dict(run_seed=1, stream=2, generation=0, draw_sequence=0, group_index=0,
+                     sequence_index=0, trial_index=0)
+        assert "poses" in call(StartTrial, "/simulator/start_trial", request_id="a",
+                               environment="A", reposition=False, **trial).reason
+        assert "'A' or 'B'" in call(StartTrial, "/simulator/start_trial", request_id="b",
+                                    environment="C", reposition=True, **trial).reason
+        resp = call(PlaceRobots, "/simulator/place_robots", x=[0.0] * 4, y=[0.0] * 4,
+                    heading=[0.0] * 4)
+        assert not resp.accepted and "need 5 poses" in resp.reason
+        xs = [-10.0, -5.0, 0.0, 5.0, 10.0]
+        assert call(PlaceRobots, "/simulator/place_robots", x=xs, y=[0.0] * 5,
+                    heading=[0.0] * 5).accepted
+        assert call(StartTrial, "/simulator/start_trial", request_id="c", environment="B",
+                    reposition=False, **trial).accepted  # from the placed poses
+        assert runtime.spin_until(executor, lambda: any(m.request_id == "c" for m in got), 10)
+        done = next(m for m in got if m.request_id == "c")
+        assert not done.faulted and done.steps_run == 60
+        assert list(done.stalled_steps) == [60] * 5  # nobody drove: zero wheels every step
+        assert call(Trigger, "/simulator/reset").success
+        executor.shutdown()
+        sim.destroy_node()
+        caller.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+        folder.cleanup()

@@ -21,7 +21,8 @@ def test_full_length_group_through_separate_processes_gives_the_batch_engines_re
     result_file = tmp_path / "result.json"
     with ProcessGraph(tmp_path, log_dir=tmp_path / "logs") as graph:
         graph.start_all(graph_specs(
-            robots=5, config_file=write_config(cfg, tmp_path), group_file=str(tmp_path / "group.npy"),
+            robots=5, config_file=write_config(cfg, tmp_path),
+            group_file=str(tmp_path / "group.npy"),
             manager={"mode": "evaluate", "sequences": ["ABA", "BAB"], "seed": 7,
                      "result_file": str(result_file)}))
         assert graph.wait("evolution_manager", timeout=150) == 0
@@ -35,11 +36,13 @@ def test_full_length_group_through_separate_processes_gives_the_batch_engines_re
     assert [t["steps_run"] for t in got["trials"]] == [r["steps_run"] for r in expected]
 
 
-@pytest.mark.parametrize("processes", [False, True], ids=["one_process", "processes"])
-def test_evaluate_groups_graph_swaps_genotypes_and_matches_without_common_random_numbers(processes):
+@pytest.mark.parametrize("processes, compiled", [(False, True), (False, False), (True, True)],
+                         ids=["one_process", "one_process_plain_python", "processes"])
+def test_evaluate_groups_graph_swaps_genotypes_and_matches_without_common_random_numbers(
+        processes, compiled):
     from taskalloc_ros.graph.evaluator import close_graphs, evaluate_groups_graph
 
-    cfg = short_config(evaluation={"common_random_numbers": False})
+    cfg = short_config(evaluation={"common_random_numbers": False}, graph={"compiled": compiled})
     groups = np.stack([random_group(s) for s in (2, 3, 4)])
     try:
         got = evaluate_groups_graph(groups, cfg, run_seed=4, generation=3,

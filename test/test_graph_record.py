@@ -80,7 +80,7 @@ def test_taskalloc_record_writes_a_running_graphs_trials_and_render_draws_them(t
     assert gif.stat().st_size > 10_000
     run = subprocess.run(TASKALLOC + ["render", "--group", str(tmp_path / "g.npy"), "--out",
                                       str(tmp_path / "ev.gif"), "--sequence", "AB",
-                                      "--every", "6"] + ["--config", str(tmp_path / "config.yaml")],
+                                      "--every", "6", "--config", str(tmp_path / "config.yaml")],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
 

@@ -109,7 +109,8 @@ def test_report_statistics_median_mean_and_sample_sd():
     from taskalloc_ros.postevaluation.report import describe
 
     d = describe([1.0, 2.0, 6.0])
-    assert d == {"n": 3, "median": 2.0, "mean": 3.0, "sd": pytest.approx(np.std([1, 2, 6], ddof=1))}
+    sd = pytest.approx(np.std([1, 2, 6], ddof=1))
+    assert d == {"n": 3, "median": 2.0, "mean": 3.0, "sd": sd}
     assert describe([4.0])["sd"] == 0.0
 
 
@@ -143,7 +144,8 @@ def test_smoke_study_runs_every_test_of_every_run(smoke):
         folder = smoke / condition / f"seed_{seed}" / "postevaluation"
         best = rows(folder / "best_groups.csv")
         assert {int(r["generation"]) for r in best} == {2, 3}     # the last 2 of 4 generations
-        assert summary["best_group"]["M_bar"] == pytest.approx(max(float(r["M_bar"]) for r in best))
+        best_M = max(float(r["M_bar"]) for r in best)
+        assert summary["best_group"]["M_bar"] == pytest.approx(best_M)
         assert summary["trials_per_group"] == trials
         scal = rows(folder / "scalability.csv")
         assert sorted({int(r["size"]) for r in scal}) == list(range(5, 12))
@@ -174,7 +176,8 @@ def test_report_table1_matches_the_post_evaluation_files(smoke):
     table = {r["condition"]: r for r in rows(smoke / "report" / "table1.csv")}
     best = {c: [s["best_group"]["M_bar"] for (cc, _), s in summaries(smoke).items() if cc == c]
             for c in CONDITIONS}
-    paper = {"clonal": (5.26, 5.02, 1.21), "single": (6.81, 6.58, 0.50), "multi": (6.45, 6.12, 0.72)}
+    paper = {"clonal": (5.26, 5.02, 1.21), "single": (6.81, 6.58, 0.50),
+             "multi": (6.45, 6.12, 0.72)}
     for c in CONDITIONS:
         assert int(table[c]["runs"]) == 2
         assert float(table[c]["median"]) == pytest.approx(np.median(best[c]))
@@ -185,7 +188,8 @@ def test_report_table1_matches_the_post_evaluation_files(smoke):
     markdown = (smoke / "report" / "table1.md").read_text()
     assert "5.26" in markdown and "6.81" in markdown and "6.45" in markdown
     for r in rows(smoke / "report" / "wilcoxon.csv"):
-        assert float(r["p_ranksums"]) == pytest.approx(stats.ranksums(best[r["a"]], best[r["b"]]).pvalue)
+        p = stats.ranksums(best[r["a"]], best[r["b"]]).pvalue
+        assert float(r["p_ranksums"]) == pytest.approx(p)
 
 
 def test_report_figures_are_real_images_and_report_md_shows_them(smoke):

@@ -14,7 +14,8 @@ HELP = ("start the ROS 2 node graph as separate processes (or one, --single-proc
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--robots", type=int, default=None, help="robots R (default: trial.robots)")
+    parser.add_argument("--robots", type=int, default=None,
+                        help="robots R (default: trial.robots)")
     parser.add_argument("--controllers", choices=("ctrnn", "rule_based", "external"),
                         default="ctrnn",
                         help="ctrnn: one CTRNN controller node per robot; rule_based: the "
@@ -23,7 +24,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mode", choices=("evaluate", "evolve"), default="evaluate",
                         help="evaluate the attached controllers (no genotype swaps) or evolve")
     parser.add_argument("--sequences", default=None,
-                        help="evaluate: comma-separated t-sequences, e.g. ABA,BAB (default: config's)")
+                        help="evaluate: comma-separated t-sequences, e.g. ABA,BAB "
+                             "(default: config's)")
     parser.add_argument("--seed", type=int, default=None,
                         help="run seed of the trials' random streams (default: evolution.seed)")
     parser.add_argument("--group", default=None,

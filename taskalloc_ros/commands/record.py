@@ -16,7 +16,8 @@ HELP = ("record the graph's topics to MCAP: from a running graph (until --trials
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="the MCAP file to write")
-    parser.add_argument("--robots", type=int, default=None, help="robots R (default: trial.robots)")
+    parser.add_argument("--robots", type=int, default=None,
+                        help="robots R (default: trial.robots)")
     parser.add_argument("--topics", default=None,
                         help="comma-separated topics (default: the whole contract)")
     parser.add_argument("--trials", type=int, default=1,
@@ -25,11 +26,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="running graph: stop after this many seconds")
     parser.add_argument("--group", default=None,
                         help="start a graph, run this group (.npy (R, 103)) and record it")
-    parser.add_argument("--sequences", default="ABA", help="with --group: t-sequences (default ABA)")
+    parser.add_argument("--sequences", default="ABA",
+                        help="with --group: t-sequences (default ABA)")
     parser.add_argument("--seed", type=int, default=0, help="with --group: run seed")
     parser.add_argument("--single-process", action="store_true",
                         help="with --group: run the graph's nodes in this process")
-    parser.add_argument("--config", action="append", default=[], help="config overlay (repeatable)")
+    parser.add_argument("--config", action="append", default=[],
+                        help="config overlay (repeatable)")
 
 
 def record_live(args, robots: int) -> int:

@@ -24,7 +24,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--every", type=int, default=2,
                         help="draw every this many pictures (default 2)")
     parser.add_argument("--fps", type=int, default=15, help="frames per second (default 15)")
-    parser.add_argument("--config", action="append", default=[], help="config overlay (repeatable)")
+    parser.add_argument("--config", action="append", default=[],
+                        help="config overlay (repeatable)")
 
 
 def main(args: argparse.Namespace) -> int:

@@ -38,7 +38,8 @@ def main(args: argparse.Namespace) -> int:
     for row in info["table1"]:
         if row["runs"]:
             print(f"{row['label']:<20} runs {row['runs']:>2}  median {row['median']:.2f}  "
-                  f"mean {row['mean']:.2f}  s.d. {row['sd']:.2f}   (paper {row['paper_median']:.2f}"
+                  f"mean {row['mean']:.2f}  s.d. {row['sd']:.2f}   "
+                  f"(paper {row['paper_median']:.2f}"
                   f" / {row['paper_mean']:.2f} / {row['paper_sd']:.2f})")
     if info["missing"]:
         print(f"taskalloc report: runs without post-evaluation left out: "

@@ -49,27 +49,36 @@ class TrialDraws:
 
 
 def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radius: float) -> np.ndarray:
-    """Place robots in distinct random sectors of the nest, heading within ±h of the nest light."""
+    """Place robots in distinct random sectors of the nest, heading within ±h of the nest light.
+
+    A robot whose spot would overlap an earlier robot's body is redrawn in its sector; if that
+    fails 200 times the whole placement is drawn again with a new order of sectors (this only
+    happens with crowded nests, e.g. 10-11 robots).
+    """
     trial = cfg["trial"]
     body = cfg["robot"]["body_radius_cm"]
     sectors = max(int(trial["nest_sectors"]), robots)
     width = 2.0 * math.pi / sectors
     low, high = trial["start_radius_fraction"]
     half = math.radians(trial["start_heading_half_range_deg"])
-    order = rng.permutation(sectors)[:robots]
-    poses = np.zeros((robots, 3))
-    for r, sector in enumerate(order):
-        for _attempt in range(1000):
-            angle = (sector + rng.uniform()) * width
-            radius = nest_radius * rng.uniform(low, high)
-            x, y = radius * math.cos(angle), radius * math.sin(angle)
-            if all((x - poses[q, 0]) ** 2 + (y - poses[q, 1]) ** 2 >= (2.0 * body) ** 2 for q in range(r)):
-                break
+    for _placement in range(100):
+        order = rng.permutation(sectors)[:robots]
+        poses = np.zeros((robots, 3))
+        for r, sector in enumerate(order):
+            for _attempt in range(200):
+                angle = (sector + rng.uniform()) * width
+                radius = nest_radius * rng.uniform(low, high)
+                x, y = radius * math.cos(angle), radius * math.sin(angle)
+                if all((x - poses[q, 0]) ** 2 + (y - poses[q, 1]) ** 2 >= (2.0 * body) ** 2
+                       for q in range(r)):
+                    break
+            else:
+                break  # this robot found no room: draw the whole placement again
+            towards_nest_light = math.atan2(-y, -x)
+            poses[r] = (x, y, towards_nest_light + rng.uniform(-half, half))
         else:
-            raise ValueError(f"cannot place {robots} robots without overlap in a nest of radius {nest_radius}")
-        towards_nest_light = math.atan2(-y, -x)
-        poses[r] = (x, y, towards_nest_light + rng.uniform(-half, half))
-    return poses
+            return poses
+    raise ValueError(f"cannot place {robots} robots without overlap in a nest of radius {nest_radius:.1f} cm")
 
 
 def draw_trial(rng: np.random.Generator, cfg: Config, robots: int) -> TrialDraws:

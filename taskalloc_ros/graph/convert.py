@@ -1,8 +1,10 @@
-"""Messages <-> core values: sensor channels, wheel commands, trial records (float64 throughout)."""
+"""Messages <-> core values: sensor channels, trial records, phase and clock (float64)."""
 from __future__ import annotations
 
 import numpy as np
-from taskalloc_msgs.msg import RobotSensors, TrialFitness
+from builtin_interfaces.msg import Time
+from rosgraph_msgs.msg import Clock
+from taskalloc_msgs.msg import RobotSensors, TrialFitness, TrialPhase
 
 from ..core.params import CAMERA, FLOOR, N_IR, N_RAW
 from ..core.trial import TrialRecord
@@ -11,6 +13,39 @@ from ..core.trial import TrialRecord
 def stamp_of(ns: int):
     """Return (sec, nanosec) of a time in nanoseconds."""
     return int(ns // 1_000_000_000), int(ns % 1_000_000_000)
+
+
+def time_message(ns: int) -> Time:
+    """Return a builtin_interfaces/Time of a time in nanoseconds."""
+    sec, nanosec = stamp_of(ns)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def clock_message(ns: int) -> Clock:
+    """Return the /clock message of a simulation time in nanoseconds."""
+    return Clock(clock=time_message(ns))
+
+
+def phase_message(trial, spec, ns: int) -> TrialPhase:
+    """Return /trial/phase for a running trial (its spec: a TrialSpec), or idle (trial None)."""
+    msg = TrialPhase()
+    msg.header.stamp = time_message(ns)
+    if trial is not None:
+        msg.step, msg.phase = trial.step, trial.phase
+        msg.sequence_index, msg.trial_index = spec.sequence_index, spec.trial_index
+        msg.environment = spec.environment
+        msg.green_light, msg.red_light = trial.lights
+    return msg
+
+
+def finished_message(done) -> TrialFitness:
+    """Return the /fitness message of a simulation.FinishedTrial."""
+    s = done.spec
+    return fitness_message(
+        done.record, request_id=s.request_id, run_seed=s.run_seed, stream=s.stream,
+        generation=s.generation, group_index=s.group_index, faulted=done.faulted,
+        fault_reason=done.fault_reason, stalled_steps=done.stalled_steps,
+        rejected_commands=done.rejected_commands, clamped_commands=done.clamped_commands)
 
 
 def sensors_message(robot: int, namespace: str) -> RobotSensors:
@@ -46,7 +81,8 @@ def stamp_key(msg) -> tuple:
     return (msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step)
 
 
-def fitness_message(record: TrialRecord, *, request_id: str = "", run_seed: int, stream: int, generation: int,
+def fitness_message(record: TrialRecord, *, request_id: str = "", run_seed: int, stream: int,
+                    generation: int,
                     group_index: int, faulted: bool = False, fault_reason: str = "",
                     stalled_steps=(), rejected_commands=(), clamped_commands=()) -> TrialFitness:
     """Return the TrialFitness message of a trial record and its lockstep counters."""
@@ -85,7 +121,8 @@ def record_from_fitness(msg: TrialFitness) -> TrialRecord:
 def fitness_summary(msg: TrialFitness) -> dict:
     """Return a TrialFitness message as JSON-ready values (record plus lockstep counters)."""
     out = record_from_fitness(msg).to_dict()
-    out.update(request_id=msg.request_id, run_seed=int(msg.run_seed), stream=int(msg.stream), generation=int(msg.generation),
+    out.update(request_id=msg.request_id, run_seed=int(msg.run_seed), stream=int(msg.stream),
+               generation=int(msg.generation),
                group_index=int(msg.group_index), faulted=bool(msg.faulted),
                fault_reason=msg.fault_reason, stalled_steps=list(msg.stalled_steps),
                rejected_commands=list(msg.rejected_commands),

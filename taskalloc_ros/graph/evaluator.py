@@ -71,7 +71,7 @@ class LiveGraph:
         self.client = GraphClient(self.node, self.executor, cfg, self.robots)
 
     def evaluate(self, groups, **kwargs):
-        """Return the GraphResult of groups (G, R, 103), or of the controllers as they are (None)."""
+        """Return the GraphResult of groups (G, R, 103), or of the controllers as they are."""
         return self.client.evaluate(groups, **kwargs)
 
     def close(self) -> None:

@@ -7,7 +7,13 @@ from taskalloc_msgs.msg import EvolutionProgress
 from ..core.config import Config
 from ..core.evaluate import evaluate_groups
 from ..core.randomness import STREAM_EVOLUTION
+from .runtime import stopping
 from .session import GraphClient
+
+
+def _check_stop():
+    if stopping():  # Ctrl-C / SIGTERM in the manager's process: end the run between generations
+        raise KeyboardInterrupt
 
 
 def pareto_front_size(M_bar, L_bar) -> int:
@@ -33,6 +39,7 @@ def graph_evaluator(client: GraphClient, cfg: Config, publish=None):
     seed = int(cfg["evolution"]["seed"])
 
     def evaluate(groups, generation):
+        _check_stop()
         result = client.evaluate(groups, run_seed=seed, generation=generation,
                                  stream=STREAM_EVOLUTION).evaluation
         if publish:
@@ -52,6 +59,7 @@ def batch_evaluator(client: GraphClient, cfg: Config, publish=None, replays=None
     seed, every = int(cfg["evolution"]["seed"]), int(cfg["graph"]["replay_every"])
 
     def evaluate(groups, generation):
+        _check_stop()
         result = evaluate_groups(groups, cfg, run_seed=seed, generation=generation,
                                  stream=STREAM_EVOLUTION, engine="batch")
         if publish:

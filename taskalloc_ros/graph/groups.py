@@ -18,9 +18,11 @@ def load_group(path: str, robots: int | None = None) -> np.ndarray:
     if array.ndim == 1 and robots is not None:
         array = np.repeat(array[None], robots, axis=0)
     if array.ndim != 2 or array.shape[1] != N_GENES:
-        raise ValueError(f"{path}: expected shape (R, {N_GENES}) or ({N_GENES},), got {array.shape}")
+        raise ValueError(f"{path}: expected shape (R, {N_GENES}) or ({N_GENES},), "
+                         f"got {array.shape}")
     if robots is not None and array.shape[0] != robots:
-        raise ValueError(f"{path}: holds {array.shape[0]} genotypes, the graph has {robots} robots")
+        raise ValueError(f"{path}: holds {array.shape[0]} genotypes, the graph has "
+                         f"{robots} robots")
     for r, genes in enumerate(array):
         check_genotype(genes, name=f"{path} robot {r}")
     return array

@@ -45,7 +45,8 @@ def format_message(value, indent: int = 0) -> str:
                 body = format_message(element, indent + 2).lstrip()
                 lines.append(f"{pad}- {body}")
         else:
-            lines.append(f"{pad}{key}: {item!r}" if isinstance(item, str) else f"{pad}{key}: {item}")
+            shown = repr(item) if isinstance(item, str) else item
+            lines.append(f"{pad}{key}: {shown}")
     return "\n".join(lines)
 
 

@@ -89,7 +89,8 @@ class ProcessGraph:
             self.log_dir.mkdir(parents=True, exist_ok=True)
             out = open(self.log_dir / f"{spec.label}.log", "ab")
         proc = subprocess.Popen(node_command(spec, write_params(spec, self.folder)),
-                                env=self.env, stdout=out, stderr=subprocess.STDOUT if out else None,
+                                env=self.env, stdout=out,
+                                stderr=subprocess.STDOUT if out else None,
                                 start_new_session=True)
         if out is not None:
             out.close()
@@ -118,7 +119,8 @@ class ProcessGraph:
 
     def stop_all(self, grace_s: float = 5.0) -> dict:
         """Stop every node: SIGINT, then SIGTERM, then SIGKILL; return {label: exit code}."""
-        for sig, wait_s in ((signal.SIGINT, grace_s), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0)):
+        steps = ((signal.SIGINT, grace_s), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0))
+        for sig, wait_s in steps:
             alive = [p for p in self.procs.values() if p.poll() is None]
             for proc in alive:
                 try:

@@ -87,6 +87,13 @@ def world_markers(trial, stamp, body_radius_cm: float, arena_limit_cm: float,
     return out
 
 
+def trial_markers(trial, spec, stamp, body_radius_cm: float, arena_limit_cm: float):
+    """Return world_markers of a running trial, labelled with its spec (a TrialSpec)."""
+    label = status_label(spec.group_index, spec.sequence_index, spec.trial_index,
+                         spec.environment, trial.phase, trial.step)
+    return world_markers(trial, stamp, body_radius_cm, arena_limit_cm, label)
+
+
 def poses_from_markers(markers) -> dict:
     """Return {robot: (x_cm, y_cm, heading, frozen)} from a (decoded) MarkerArray."""
     out = {}

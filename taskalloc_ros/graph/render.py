@@ -12,9 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .markers import CM, GREEN_ID, LABEL_ID, LIMIT_ID, NEST_ID, RED_ID, poses_from_markers, status_label
+from .markers import (CM, GREEN_ID, LABEL_ID, LIMIT_ID, NEST_ID, RED_ID, poses_from_markers,
+                      status_label)
 
-LABEL_RE = re.compile(r"group (\d+) sequence (\d+) trial (\d+) \| Env (\w) \| phase (\d) \| step (\d+)")
+LABEL_RE = re.compile(
+    r"group (\d+) sequence (\d+) trial (\d+) \| Env (\w) \| phase (\d) \| step (\d+)")
 
 
 @dataclass
@@ -63,7 +65,7 @@ def frames_from_mcap(path: str | Path) -> list[Frame]:
 def frames_from_evaluation(group, cfg, *, run_seed: int, stream: int, sequence: str = "ABA",
                            sequence_index: int = 0, generation: int = 0,
                            every: int = 5) -> list[Frame]:
-    """Run one t-sequence of a CTRNN group with the core here; return a frame every `every` steps."""
+    """Run a t-sequence of a CTRNN group with the core here; return a frame every `every` steps."""
     from ..core.ctrnn import CTRNNController
     from ..core.model import Model
     from ..core.randomness import sequence_draws

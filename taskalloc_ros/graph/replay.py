@@ -19,7 +19,8 @@ def replay_group(group, cfg: Config, *, run_seed: int, sequences=("ABA",), out_d
 
     Writes OUT_DIR/NAME.mcap (every topic of the contract) and OUT_DIR/NAME.gif (rendered
     from the recording). The graph runs on a ROS domain of its own unless private=False (then
-    on the current one, where `taskalloc inspect` sees it). Returns their paths, M_bar, L_bar, the per-trial records (with the
+    on the current one, where `taskalloc inspect` sees it).
+    Returns their paths, M_bar, L_bar, the per-trial records (with the
     lockstep counters) and the seconds it took.
     """
     from .evaluator import LiveGraph

@@ -1,6 +1,8 @@
-"""rclpy plumbing shared by the nodes and tools: executors, spinning, parameters with descriptors."""
+"""rclpy plumbing shared by the nodes and tools: executors, spinning, parameter descriptors."""
 from __future__ import annotations
 
+import signal
+import threading
 import time
 
 from .. import ros_env
@@ -11,10 +13,23 @@ import rclpy  # noqa: E402
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
 from rclpy.exceptions import ParameterUninitializedException  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from ..core.config import load_config  # noqa: E402
 
 EXECUTORS = ("events", "single_threaded")
+# Set by SIGINT/SIGTERM in a node process (run_node): every spin loop here ends at its next turn,
+# so that no callback is interrupted half way (rclpy's own handler would raise into one).
+_stop = threading.Event()
+
+
+def stopping() -> bool:
+    """Return whether this process was asked to stop (Ctrl-C or SIGTERM)."""
+    return _stop.is_set()
+
+
+def _on_signal(_sig, _frame):
+    _stop.set()
 
 
 def make_executor(kind: str = "events", context=None):
@@ -37,7 +52,7 @@ def spin_until(executor, predicate, timeout_s: float, step_s: float = 0.05) -> b
     """
     deadline = time.monotonic() + timeout_s
     while not predicate():
-        if not executor.context.ok():
+        if _stop.is_set() or not executor.context.ok():
             raise ExternalShutdownException()
         left = deadline - time.monotonic()
         if left <= 0:
@@ -53,28 +68,37 @@ def spin_forever(executor, context=None) -> None:
     services or noticing Ctrl-C when run this way; spin_once serves everything.
     """
     context = context or rclpy.get_default_context()
-    while context.ok():
-        executor.spin_once(timeout_sec=0.2)
+    while context.ok() and not _stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
 
 
 def run_node(node_factory, args=None) -> int:
     """Init rclpy, build the node, spin it with its executor (node.executor_kind), clean up.
 
-    Ctrl-C and an external shutdown end quietly. A node may define `run(executor) -> int`
-    to drive the executor itself (the manager does); its result is the exit code.
+    Ctrl-C, SIGTERM and an external shutdown end quietly (exit code 0): the signals only set
+    a flag that the spin loops check, so no callback is cut off half way. A node may define
+    `run(executor) -> int` to drive the executor itself (the manager does); its result is
+    the exit code.
     """
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     node, executor, code = None, None, 0
     try:
-        node = node_factory()
+        try:
+            node = node_factory()
+        except Exception:
+            if rclpy.ok() and not _stop.is_set():
+                raise
+            return 0  # shut down (Ctrl-C, external shutdown) while the node was starting
         executor = make_executor(getattr(node, "executor_kind", "events"))
         executor.add_node(node)
+        node.get_logger().info(f"{node.get_name()} started")
         if hasattr(node, "run"):
             code = int(node.run(executor) or 0)
         else:
             spin_forever(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130 if hasattr(node, "run") else 0
+        code = 0
     finally:
         for _ in range(3):  # a late KeyboardInterrupt must not skip the clean-up
             try:
@@ -86,6 +110,8 @@ def run_node(node_factory, args=None) -> int:
                 break
             except KeyboardInterrupt:
                 continue
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return code
 
 
@@ -119,7 +145,8 @@ def declare(node, name: str, default, description: str, *, low=None, high=None,
                 from_value=float(low if low is not None else -1e300),
                 to_value=float(high if high is not None else 1e300), step=0.0)]
     if array_of is not None:
-        kind = {"string": Parameter.Type.STRING_ARRAY, "double": Parameter.Type.DOUBLE_ARRAY}[array_of]
+        kind = {"string": Parameter.Type.STRING_ARRAY,
+                "double": Parameter.Type.DOUBLE_ARRAY}[array_of]
         descriptor.dynamic_typing = False
         node.declare_parameter(name, list(default) if default else kind, descriptor)
         try:
@@ -131,6 +158,6 @@ def declare(node, name: str, default, description: str, *, low=None, high=None,
 
 def declare_config(node):
     """Declare the `config` parameter (overlay files over default.yaml) and return the Config."""
-    paths = declare(node, "config", [], "Config overlay files, applied in order over default.yaml.",
+    paths = declare(node, "config", [], "Config overlays, applied in order over default.yaml.",
                     array_of="string")
     return load_config(*[p for p in paths if p])

@@ -25,7 +25,7 @@ from ..core.randomness import STREAM_EVOLUTION
 from ..core.trial import TrialRecord, needs_repositioning
 from . import contract as c
 from . import convert, qos
-from .runtime import spin_until
+from .runtime import spin_until, stopping
 
 
 class GraphError(RuntimeError):
@@ -38,12 +38,14 @@ def draw_sequence_of(cfg: Config, group: int, sequence: int, n_sequences: int) -
     return sequence if crn else group * n_sequences + sequence
 
 
-def evaluation_from_records(sequences: list[str], groups: list[list[TrialRecord]]) -> GroupEvaluation:
+def evaluation_from_records(sequences: list[str],
+                            groups: list[list[TrialRecord]]) -> GroupEvaluation:
     """Return the GroupEvaluation of per-group record lists (sequence-major, as records(g))."""
     G, S, V = len(groups), len(sequences), len(sequences[0])
     R = len(groups[0][0].task)
     f = {k: np.zeros((G, S, V)) for k in ("m_ev", "u", "p")}
-    i = {k: np.zeros((G, S, V), dtype=np.int64) for k in ("collisions", "steps_run", "phase2_steps")}
+    i = {k: np.zeros((G, S, V), dtype=np.int64)
+         for k in ("collisions", "steps_run", "phase2_steps")}
     early = np.zeros((G, S, V), dtype=bool)
     s1, s3 = np.zeros((G, S, V, R), dtype=np.int64), np.zeros((G, S, V, R), dtype=np.int64)
     tasks, frozen = np.zeros((G, S, V, R), dtype=np.int64), np.zeros((G, S, V, R), dtype=bool)
@@ -155,7 +157,7 @@ class GraphClient:
             raise GraphError(f"the simulator refused the trial: {resp.reason}")
         deadline, next_check = time.monotonic() + self.trial_deadline, time.monotonic() + 1.0
         while request_id not in self.inbox:
-            if not self.executor.context.ok():
+            if stopping() or not self.executor.context.ok():
                 raise ExternalShutdownException()
             self.executor.spin_once(timeout_sec=0.05)
             now = time.monotonic()
@@ -183,7 +185,8 @@ class GraphClient:
         return records, messages
 
     def evaluate(self, groups, *, run_seed: int, generation: int = 0,
-                 stream: int = STREAM_EVOLUTION, sequences=None, group_indices=None) -> GraphResult:
+                 stream: int = STREAM_EVOLUTION, sequences=None,
+                 group_indices=None) -> GraphResult:
         """Evaluate each group (G, R, 103), or the attached controllers as they are (None).
 
         group_indices: the population index of each group (its seeds without common random

@@ -119,10 +119,32 @@ class SimulatorState:
         if not self.trial.done:
             self.lockstep.begin(self.trial.step)
 
+    def watch(self, elapsed: float, resends: int, resend_after: float, step_timeout: float,
+              has_controller) -> tuple:
+        """Decide what a waiting step needs after `elapsed` seconds; return one of
+
+        ("wait",), ("resend", robots), ("fault", reason) or ("advance",) (after stalling the
+        robots that did not answer in time). has_controller(robot) -> bool.
+        """
+        if elapsed < min(resend_after * (resends + 1), step_timeout):
+            return ("wait",)
+        waiting = self.lockstep.waiting()
+        gone = [r for r in waiting if not has_controller(r)]
+        if gone:
+            return ("fault", f"robot_{gone[0]}: controller gone (no publisher on "
+                             f"/robot_{gone[0]}/wheels) at step {self.trial.step}")
+        if elapsed >= step_timeout:
+            self.lockstep.time_out()
+            fault = self.stall_fault()
+            return ("fault", fault) if fault else ("advance",)
+        self.lockstep.mark_resent(waiting)
+        return ("resend", waiting)
+
     def stall_fault(self) -> str:
         """Return a fault reason if a robot has stalled too many steps in a row ('' if none)."""
         worst = int(np.argmax(self.lockstep.consecutive_stalls))
-        if self.lockstep.attached[worst] and self.lockstep.consecutive_stalls[worst] >= self.max_stalled:
+        stalls = self.lockstep.consecutive_stalls[worst]
+        if self.lockstep.attached[worst] and stalls >= self.max_stalled:
             return (f"robot_{worst}: no wheel command for {self.max_stalled} steps in a row "
                     f"(step {self.trial.step})")
         return ""

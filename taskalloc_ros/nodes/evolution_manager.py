@@ -36,7 +36,7 @@ class EvolutionManagerNode(Node):
         self.seed = runtime.declare(self, "seed", int(cfg["evolution"]["seed"]),
                                     "Run seed of the trials' random streams.", low=0)
         self.stream = runtime.declare(self, "stream", STREAM_DEMO,
-                                      "evaluate mode: random stream (0 evolution, 1 post, 2 demo).",
+                                      "evaluate: random stream (0 evolution, 1 post, 2 demo).",
                                       low=0)
         self.out = runtime.declare(self, "out", "", "evolve mode: the run folder.")
         self.result_file = runtime.declare(self, "result_file", "",

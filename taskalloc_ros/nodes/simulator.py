@@ -11,12 +11,12 @@ from taskalloc_ros.graph import runtime
 
 from rclpy.node import Node  # noqa: E402  (runtime applies the DDS defaults first)
 from rosgraph_msgs.msg import Clock  # noqa: E402
-from taskalloc_msgs.msg import TrialFitness, TrialPhase, WheelCommand, RobotSensors  # noqa: E402
+from taskalloc_msgs.msg import RobotSensors, TrialFitness, TrialPhase, WheelCommand  # noqa: E402
 from taskalloc_msgs.srv import PlaceRobots, StartTrial, Trigger  # noqa: E402
 from visualization_msgs.msg import MarkerArray  # noqa: E402
 
 from taskalloc_ros.graph import contract as c, convert, qos  # noqa: E402
-from taskalloc_ros.graph.markers import status_label, world_markers  # noqa: E402
+from taskalloc_ros.graph.markers import trial_markers  # noqa: E402
 from taskalloc_ros.graph.simulation import SimulatorState, TrialSpec  # noqa: E402
 
 NODE_NAME = "simulator"
@@ -40,7 +40,8 @@ class SimulatorNode(Node):
                                              "rclpy executor: events or single_threaded.")
         self.state = SimulatorState(cfg, robots)
         self.cycle_s = float(cfg["trial"]["cycle_s"])
-        self.body, self.limit = cfg["robot"]["body_radius_cm"], cfg["world"]["arena_limit_radius_cm"]
+        self.body = cfg["robot"]["body_radius_cm"]
+        self.limit = cfg["world"]["arena_limit_radius_cm"]
         self.sensor_pubs, self.sensor_msgs, self.wheel_subs = [], [], []
         for r in range(robots):
             self.sensor_pubs.append(self.create_publisher(
@@ -78,6 +79,8 @@ class SimulatorNode(Node):
             if self.markers_pub.get_subscription_count():
                 self.publish_markers()
             self.publish_sensors()
+            if self.state.lockstep.complete:
+                self.advance()
         return resp
 
     def on_reset(self, _req, resp):
@@ -104,83 +107,61 @@ class SimulatorNode(Node):
     def on_watch(self):
         if not self.state.running or not self.context.ok():
             return
-        lock, elapsed = self.state.lockstep, time.monotonic() - self.step_started
-        if elapsed < min(self.resend_after * (self.resends + 1), self.step_timeout):
-            return
-        waiting = lock.waiting()
-        gone = [r for r in waiting if self.wheel_subs[r].get_publisher_count() == 0]
-        if gone:
-            return self.finish(f"robot_{gone[0]}: controller gone (no publisher on "
-                               f"/robot_{gone[0]}/wheels) at step {self.state.trial.step}")
-        if elapsed >= self.step_timeout:
-            lock.time_out()
-            fault = self.state.stall_fault()
-            return self.finish(fault) if fault else self.advance()
-        self.resends += 1
-        lock.mark_resent(waiting)
-        for r in waiting:
-            self.sensor_pubs[r].publish(self.sensor_msgs[r])
+        action, *detail = self.state.watch(
+            time.monotonic() - self.step_started, self.resends, self.resend_after,
+            self.step_timeout, lambda r: self.wheel_subs[r].get_publisher_count() > 0)
+        if action == "resend":
+            self.resends += 1
+            for r in detail[0]:
+                self.sensor_pubs[r].publish(self.sensor_msgs[r])
+        elif action == "fault":
+            self.finish(detail[0])
+        elif action == "advance":
+            self.advance()
 
     def advance(self):
-        state = self.state
-        state.advance()
-        stamp = convert.stamp_of(c.sim_time_ns(state.clock_steps, self.cycle_s))
-        if self.clock_pub.get_subscription_count():
-            clock = Clock()
-            clock.clock.sec, clock.clock.nanosec = stamp
-            self.clock_pub.publish(clock)
-        trial = state.trial
-        if trial.step % self.markers_every == 0 and self.markers_pub.get_subscription_count():
-            self.publish_markers()
-        if trial.done:
-            return self.finish()
-        if trial.phase != self.phase:
-            self.publish_phase()
-        self.publish_sensors()
+        while True:  # (robots without a controller do not hold a step up)
+            self.state.advance()
+            if self.clock_pub.get_subscription_count():
+                self.clock_pub.publish(convert.clock_message(self.now_ns()))
+            trial = self.state.trial
+            if trial.step % self.markers_every == 0 and self.markers_pub.get_subscription_count():
+                self.publish_markers()
+            if trial.done:
+                return self.finish()
+            if trial.phase != self.phase:
+                self.publish_phase()
+            self.publish_sensors()
+            if not self.state.lockstep.complete:
+                return
 
     def publish_sensors(self):
-        trial, ns = self.state.trial, c.sim_time_ns(self.state.clock_steps, self.cycle_s)
+        trial, ns = self.state.trial, self.now_ns()
         raw, frozen = trial.read_sensors(), trial.frozen
         for r, pub in enumerate(self.sensor_pubs):
-            pub.publish(convert.fill_sensors(self.sensor_msgs[r], raw[r], trial.step, ns, frozen[r]))
+            pub.publish(convert.fill_sensors(self.sensor_msgs[r], raw[r], trial.step, ns,
+                                             frozen[r]))
         self.step_started, self.resends = time.monotonic(), 0
 
     def finish(self, fault_reason=""):
         if self.markers_pub.get_subscription_count():
             self.publish_markers()
-        done = self.state.finish(fault_reason)
         if fault_reason:
             self.get_logger().warning(f"trial faulted: {fault_reason}")
-        s = done.spec
-        self.fitness_pub.publish(convert.fitness_message(
-            done.record, request_id=s.request_id, run_seed=s.run_seed, stream=s.stream,
-            generation=s.generation, group_index=s.group_index, faulted=done.faulted,
-            fault_reason=done.fault_reason, stalled_steps=done.stalled_steps,
-            rejected_commands=done.rejected_commands, clamped_commands=done.clamped_commands))
+        self.fitness_pub.publish(convert.finished_message(self.state.finish(fault_reason)))
         self.publish_phase()
 
     # --- status ---------------------------------------------------------------------------
-    def header_stamp(self):
-        from builtin_interfaces.msg import Time
-
-        sec, nanosec = convert.stamp_of(c.sim_time_ns(self.state.clock_steps, self.cycle_s))
-        return Time(sec=sec, nanosec=nanosec)
+    def now_ns(self):
+        return c.sim_time_ns(self.state.clock_steps, self.cycle_s)
 
     def publish_markers(self):
-        trial, spec = self.state.trial, self.state.spec
-        label = status_label(spec.group_index, spec.sequence_index, spec.trial_index,
-                             spec.environment, trial.phase, trial.step)
-        self.markers_pub.publish(world_markers(trial, self.header_stamp(), self.body, self.limit,
-                                               label))
+        self.markers_pub.publish(trial_markers(self.state.trial, self.state.spec,
+                                               convert.time_message(self.now_ns()),
+                                               self.body, self.limit))
 
     def publish_phase(self):
-        msg, trial, spec = TrialPhase(), self.state.trial, self.state.spec
-        msg.header.stamp = self.header_stamp()
-        if trial is not None:
-            msg.step, msg.phase = trial.step, trial.phase
-            msg.sequence_index, msg.trial_index = spec.sequence_index, spec.trial_index
-            msg.environment = spec.environment
-            msg.green_light, msg.red_light = trial.lights
+        msg = convert.phase_message(self.state.trial, self.state.spec, self.now_ns())
         self.phase = msg.phase
         self.phase_pub.publish(msg)
 

@@ -352,8 +352,8 @@ class Context:
                  ) -> Scores:
         bar = self.bar(stage, len(groups))
         try:
-            return (evaluator or self.evaluator)(groups, partial=self.out / f".partial_{stage}.npz",
-                                                 key=self.key(stage), bar=bar)
+            return (evaluator or self.evaluator)(
+                groups, partial=self.out / f".partial_{stage}.npz", key=self.key(stage), bar=bar)
         finally:
             if bar is not None:
                 bar.close()
@@ -500,7 +500,8 @@ def trajectory_test(ctx: Context) -> dict:
     per_type = int(ctx.post["trajectory_sequences_per_type"])
     if not ctx.is_done("trajectory"):
         began = time.perf_counter()
-        picked = sel.trajectory_generations(len(run.best_groups), int(ctx.post["trajectory_every"]))
+        every = int(ctx.post["trajectory_every"])
+        picked = sel.trajectory_generations(len(run.best_groups), every)
         kinds = [("best_M", run.best_groups, "best_M_bar", "best_L_bar")]
         if run.best_L_groups is not None:
             kinds.append(("best_L", run.best_L_groups, "best_L_group_M_bar",
@@ -563,7 +564,8 @@ def postevaluate_run(run_dir: str | Path, overlays: Iterable[str | Path] = (), *
                     "tests that depend on it are redone")
         write_atomic(out / CONFIG, cfg.dump_yaml().encode("utf-8"))
         ctx = Context(run, out, state, lambda m: say(f"{name}: {m}"), progress)
-        ctx.sequences = sel.postevaluation_sequences(int(cfg["postevaluation"]["sequences_per_type"]))
+        per_type = int(cfg["postevaluation"]["sequences_per_type"])
+        ctx.sequences = sel.postevaluation_sequences(per_type)
         ctx.evaluator = HeldOutEvaluator(cfg, ctx.sequences)
         reused = [s for s in STAGE_KEYS if ctx.is_done(s)]
         if reused:
@@ -620,8 +622,11 @@ def _pool_job(folder: str, overlays: list[str]) -> dict:
 
 def postevaluate_study(study_dir: str | Path, overlays: Iterable[str | Path] = (), *,
                        workers: int | None = None, progress: bool = False,
-                       log: Log | None = None) -> list[tuple[str, int, Path, dict | None, str | None]]:
-    """Post-evaluate every finished run of a study; return (condition, seed, folder, summary, error)."""
+                       log: Log | None = None) -> list[tuple]:
+    """Post-evaluate every finished run of a study.
+
+    Return (condition, seed, folder, summary or None, error or None) per run, study order.
+    """
     import multiprocessing
     import os
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait

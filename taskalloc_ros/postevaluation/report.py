@@ -15,8 +15,6 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 import time
@@ -27,7 +25,7 @@ from typing import Iterable, Mapping
 import numpy as np
 
 from taskalloc_ros.core.config import Config, ConfigError, load_config
-from taskalloc_ros.evolution.run import SUMMARY, write_atomic
+from taskalloc_ros.evolution.run import write_atomic
 from taskalloc_ros.postevaluation import paper
 from taskalloc_ros.postevaluation.pipeline import (FOLDER, PostevaluationError, csv_bytes,
                                                    read_csv, read_summary, study_run_folders)
@@ -189,10 +187,16 @@ def showcase(study: Study, condition: str) -> RunResult | None:
     return max(runs, key=lambda r: (r.best_M_bar, r.plastic_M_bar, -r.seed))
 
 
-def homogeneous_values(study: Study, condition: str) -> np.ndarray:
-    """Return the best N homogeneous-group M_bar of the qualifying agents of a condition."""
-    values = [float(row["M_bar"]) for r in study.of(condition)
-              for row in r.table("homogeneous.csv") if int(row["qualifies"])]
+def homogeneous_values(study: Study, condition: str, *, fallback: bool = False) -> np.ndarray:
+    """Return the best N homogeneous-group M_bar of the qualifying agents of a condition.
+
+    With `fallback`, a condition without any qualifying agent gives its best groups' agents
+    instead (evaluated for the most-plastic rule), which Figure 4 then labels as such.
+    """
+    rows = [row for r in study.of(condition) for row in r.table("homogeneous.csv")]
+    values = [float(row["M_bar"]) for row in rows if int(row["qualifies"])]
+    if not values and fallback:
+        values = [float(row["M_bar"]) for row in rows if row["best_group_robots"]]
     shown = int(study.cfg["postevaluation"]["homogeneous_best_shown"])
     return np.sort(np.array(values))[::-1][:shown]
 
@@ -240,7 +244,8 @@ def _histogram(ax, series: list[tuple[str, np.ndarray, str]], width: int, ylabel
     ax.set_xlabel("% of the optimal score M̄ = 7")
     ax.set_ylabel(ylabel)
     ax.yaxis.get_major_locator().set_params(integer=True)
-    ax.legend(frameon=False)
+    ax.set_ylim(bottom=0)
+    ax.legend(frameon=True, framealpha=0.9, fontsize=8, loc="best")
 
 
 def figure3(study: Study, path: Path) -> None:
@@ -261,9 +266,15 @@ def figure4(study: Study, path: Path) -> None:
     """Homogeneous groups per % of optimum: single white, multi grey."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.2), dpi=110)
-    series = [(f"{paper.LABELS[c]} ({len(v)} groups)", percent_of_optimum(v), colour)
-              for c, colour in (("single", "white"), ("multi", "0.6"))
-              for v in [homogeneous_values(study, c)]]
+    series = []
+    for c, colour in (("single", "white"), ("multi", "0.6")):
+        values = homogeneous_values(study, c)
+        label = f"{paper.LABELS[c]} ({len(values)} groups)"
+        if not len(values):
+            values = homogeneous_values(study, c, fallback=True)
+            label = (f"{paper.LABELS[c]}: no group above the threshold; the {len(values)} "
+                     "agents of its runs' best groups instead")
+        series.append((label, percent_of_optimum(values), colour))
     _histogram(ax, series, int(study.cfg["postevaluation"]["histogram_bin_percent"]),
                "number of homogeneous groups")
     shown = int(study.cfg["postevaluation"]["homogeneous_best_shown"])
@@ -343,12 +354,12 @@ def _boxes(ax, values: Mapping, xs: list[int], xlabel: str) -> None:
     ax.set_xlabel(xlabel)
 
 
-def _env_legend(ax) -> None:
+def _env_legend(fig) -> None:
     from matplotlib.patches import Patch
 
-    ax.legend(handles=[Patch(facecolor="white", edgecolor="black", label="Env. A"),
-                       Patch(facecolor="0.65", edgecolor="black", label="Env. B")],
-              loc="upper center", ncol=2, frameon=True, framealpha=0.9, fontsize=8)
+    fig.legend(handles=[Patch(facecolor="white", edgecolor="black", label="Env. A"),
+                        Patch(facecolor="0.65", edgecolor="black", label="Env. B")],
+               loc="upper right", ncol=2, frameon=False, fontsize=9)
 
 
 def figure6(study: Study, path: Path) -> dict:
@@ -367,9 +378,9 @@ def figure6(study: Study, path: Path) -> dict:
                       f"{run.summary['most_plastic']['robot']}")
             shown[condition] = f"{condition}/seed_{run.seed}"
         ax.set_title(title, fontsize=9)
-        _env_legend(ax)
     axes[0].set_ylabel("% of M_ev = 7 (one point per trial)")
     fig.suptitle("Fig. 6: replacement test", fontsize=10)
+    _env_legend(fig)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -394,10 +405,10 @@ def figure7(study: Study, path: Path) -> dict:
             title += f", seed {run.seed}: M̄ {run.best_M_bar:.2f}"
             shown[condition] = f"{condition}/seed_{run.seed}"
         ax.set_title(title, fontsize=9)
-        _env_legend(ax)
     axes[0].set_ylabel("% of M_ev = 7 (one point per trial)")
     fig.suptitle("Fig. 7: scalability test (extra agents are clones of the most plastic agent)",
                  fontsize=10)
+    _env_legend(fig)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -420,7 +431,8 @@ def _p(value) -> str:
 
 
 def table1_markdown(rows: list[dict]) -> str:
-    lines = ["| condition | runs | median | mean | s.d. | paper median | paper mean | paper s.d. |",
+    lines = ["| condition | runs | median | mean | s.d. | paper median | paper mean | "
+             "paper s.d. |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         lines.append(f"| {r['label']} | {r['runs']} | {_f(r['median'])} | {_f(r['mean'])} | "
@@ -488,7 +500,8 @@ def runs_rows(study: Study) -> list[list]:
     for r in study.runs:
         b, m = r.summary["best_group"], r.summary["most_plastic"]
         rows.append([r.condition, r.seed, b["M_bar"], b["L_bar"], b["generation"],
-                     b["distinct"], m["robot"], m["homogeneous_M_bar"], m.get("qualifying_agents", 0),
+                     b["distinct"], m["robot"], m["homogeneous_M_bar"],
+                     m.get("qualifying_agents", 0),
                      round(r.evolution_seconds, 1), round(r.postevaluation_seconds, 1)])
     return rows
 
@@ -523,7 +536,8 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
     write_atomic(out / "table1.csv", csv_bytes(list(t1[0]), [list(r.values()) for r in t1]))
     write_atomic(out / "table1.md", table1_markdown(t1).encode("utf-8"))
     tests = wilcoxon(study)
-    write_atomic(out / "wilcoxon.csv", csv_bytes(list(tests[0]), [list(r.values()) for r in tests]))
+    write_atomic(out / "wilcoxon.csv",
+                 csv_bytes(list(tests[0]), [list(r.values()) for r in tests]))
     write_atomic(out / "runs.csv", csv_bytes(RUN_COLUMNS, runs_rows(study)))
 
     figure3(study, out / FIGURES[0])
@@ -533,60 +547,69 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
     fig7 = figure7(study, out / FIGURES[4])
     say(f"figures: {', '.join(FIGURES)}")
 
-    fig4_counts = {c: homogeneous_values(study, c) for c in ("single", "multi")}
-    fig4_text = "; ".join(
-        f"{c}: {len(v)} groups, {int((v > 0.7 * M_OPTIMUM).sum())} above 70 %, "
-        f"{int((v > 0.5 * M_OPTIMUM).sum())} above 50 %" for c, v in fig4_counts.items())
+    fig4_parts = []
+    for c in ("single", "multi"):
+        v = homogeneous_values(study, c)
+        if len(v):
+            fig4_parts.append(f"{c}: {len(v)} groups, {int((v > 0.7 * M_OPTIMUM).sum())} above "
+                              f"70 %, {int((v > 0.5 * M_OPTIMUM).sum())} above 50 %")
+        else:
+            v = homogeneous_values(study, c, fallback=True)
+            fig4_parts.append(f"{c}: no tested group above the threshold, so the figure shows the "
+                              f"{len(v)} agents of its runs' best groups instead (best "
+                              f"{100 * v.max() / M_OPTIMUM if len(v) else float('nan'):.0f} "
+                              "% of 7)")
+    fig4_text = "; ".join(fig4_parts)
     evo_total = sum(r.evolution_seconds for r in study.runs if not math.isnan(r.evolution_seconds))
     post_total = sum(r.postevaluation_seconds for r in study.runs)
     md = [
-        f"# Post-evaluation report: `{study.folder.name}`\n",
+        f"# Post-evaluation report: `{study.folder.name}`\n\n",
         "Tuci & Rabérin, Section 7, reproduced on this study. All numbers are post-evaluated "
         "on held-out t-sequences (a random stream evolution never draws from) with the batch "
         "engine; the paper's values are copied from its Table 1 and text.\n",
-        "## Settings\n", settings_markdown(study),
+        "\n## Settings\n\n", settings_markdown(study),
     ]
     if study.missing:
         md.append(f"\nRuns without post-evaluation (left out): {', '.join(study.missing)}\n")
     md += [
-        "\n## Table 1: M̄ of the best group of each run\n",
+        "\n## Table 1: M̄ of the best group of each run\n\n",
         "Median, mean and sample standard deviation (ddof = 1) of the post-evaluated M̄ of each "
         "run's best group (the archived group with the highest post-evaluated M̄).\n\n",
         table1_markdown(t1),
-        "\n## Wilcoxon rank-sum tests\n",
+        "\n## Wilcoxon rank-sum tests\n\n",
         "Two-sided, on the best groups' M̄: `scipy.stats.ranksums` (normal approximation, the "
         "test the paper names) and the exact Mann–Whitney U p-value "
         "(`scipy.stats.mannwhitneyu(method='exact')`), which is the more accurate one for few "
         "runs.\n\n",
         wilcoxon_markdown(tests),
-        "\n## Figure 3: best group of each run\n",
+        "\n## Figure 3: best group of each run\n\n",
         f"![Figure 3]({FIGURES[0]})\n\nBars: number of runs whose best group falls in each "
         "interval of % of M̄ = 7; white evo-clonal, grey evo-aclonal-single, black "
         "evo-aclonal-multi.\n",
-        "\n## Figure 4: agents cloned into homogeneous groups\n",
+        "\n## Figure 4: agents cloned into homogeneous groups\n\n",
         f"![Figure 4]({FIGURES[1]})\n\nOurs: {fig4_text}. Paper: {paper.FIGURE4}.\n",
-        "\n## Figure 5: evolutionary trajectories\n",
+        "\n## Figure 5: evolutionary trajectories\n\n",
         f"![Figure 5]({FIGURES[2]})\n\n"
         + "; ".join(f"{k}: {v['run']}, {v['scores']}" for k, v in fig5.items())
         + f". Paper: {paper.FIGURE5}.\n",
-        "\n## Figure 6: replacement test\n",
+        "\n## Figure 6: replacement test\n\n",
         f"![Figure 6]({FIGURES[3]})\n\nGroups: {', '.join(fig6.values()) or 'none'} (each "
         "condition's showcase run: best group above "
         f"{study.cfg['postevaluation']['showcase_threshold']:.0%} of 7 with the most plastic "
         "agent, else the best group). x: agents replaced by clones of the most plastic agent, "
         "all combinations pooled (0: the original group, 4: its homogeneous group); one point "
         f"per trial. Paper: {paper.FIGURE6}.\n",
-        "\n## Figure 7: scalability test\n",
+        "\n## Figure 7: scalability test\n\n",
         f"![Figure 7]({FIGURES[4]})\n\nGroups: {', '.join(fig7.values()) or 'none'}. Extra "
         "agents are clones of the most plastic agent; one point per trial. Paper: "
         f"{paper.FIGURE7}.\n",
-        "\n## Runs\n", runs_markdown(study),
+        "\n## Runs\n\n", runs_markdown(study),
         f"\nRun times (wall clock, from each run's timings.log and the post-evaluation's "
         f"state.json): evolution {_duration(evo_total)} summed over runs, post-evaluation "
         f"{_duration(post_total)} summed over runs.\n",
     ]
     for title, text in extra_sections:
-        md += [f"\n## {title}\n", text.rstrip() + "\n"]
+        md += [f"\n## {title}\n\n", text.rstrip() + "\n"]
     write_atomic(out / "report.md", "".join(md).encode("utf-8"))
     info = {"out": str(out), "table1": t1, "wilcoxon": tests, "figures": list(FIGURES),
             "seconds": round(time.perf_counter() - began, 2), "runs": len(study.runs),
