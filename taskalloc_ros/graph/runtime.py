@@ -94,7 +94,12 @@ def run_node(node_factory, args=None) -> int:
         executor.add_node(node)
         node.get_logger().info(f"{node.get_name()} started")
         if hasattr(node, "run"):
-            code = int(node.run(executor) or 0)
+            try:
+                code = int(node.run(executor) or 0)
+            except Exception:
+                if rclpy.ok() and not _stop.is_set():
+                    raise
+                code = 0  # shut down (Ctrl-C, external shutdown) while the node was working
         else:
             spin_forever(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
