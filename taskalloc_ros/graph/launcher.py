@@ -171,7 +171,9 @@ def run_launch(specs, *, folder=None, wait_for: str = "evolution_manager",
     def on_signal(_sig, _frame):
         raise _Interrupted()
 
-    previous = signal.signal(signal.SIGTERM, on_signal)
+    # Both handled explicitly: a launcher started in the background of a non-interactive shell
+    # inherits an ignored SIGINT, and Ctrl-C must still stop it.
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     code = 0
     with ProcessGraph(folder, log_dir=log_dir) as graph:
         try:
@@ -184,7 +186,8 @@ def run_launch(specs, *, folder=None, wait_for: str = "evolution_manager",
         except (KeyboardInterrupt, _Interrupted):
             code = 130
         finally:
-            signal.signal(signal.SIGTERM, previous)
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
             graph.stop_all()
     return code
 
