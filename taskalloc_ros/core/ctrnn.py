@@ -146,6 +146,8 @@ def ctrnn_step(phys, state, raw, table, counts, inputs, net, wheels):
 class CTRNNController:
     """A robot controller: turns 18 raw sensor channels into (left, right) wheel commands."""
 
+    _ctrnn_step = staticmethod(ctrnn_step)  # a subclass may put a compiled build here
+
     def __init__(self, genes, cfg: Config):
         from .params import sensor_neuron_table
 
@@ -164,7 +166,7 @@ class CTRNNController:
 
     def act(self, raw) -> tuple[float, float]:
         """Return the wheel commands for one step's raw sensor channels."""
-        raw = np.asarray(raw, dtype=np.float64).reshape(1, -1)
-        ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._inputs, self._net,
-                   self._wheels)
+        raw = np.ascontiguousarray(raw, dtype=np.float64).reshape(1, -1)
+        self._ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._inputs,
+                         self._net, self._wheels)
         return float(self._wheels[0, 0]), float(self._wheels[0, 1])

@@ -123,6 +123,12 @@ class Controller(Protocol):
 class Trial:
     """One trial's world: state arrays, stepped one cycle at a time."""
 
+    # The per-step functions; a subclass may put compiled builds of the same functions here
+    # (graph/compiled.py does, for the simulator node).
+    _read_sensors = staticmethod(read_sensors)
+    _world_step = staticmethod(world_step)
+    _ends_early = staticmethod(ends_early)
+
     def __init__(self, model: Model, draws: TrialDraws, environment: str, poses: np.ndarray):
         if environment not in ENVIRONMENTS:
             raise ValueError(f"environment must be 'A' or 'B', got {environment!r}")
@@ -169,7 +175,7 @@ class Trial:
     def read_sensors(self) -> np.ndarray:
         """Return every robot's raw channels (R, 18) for the current step."""
         m = self.model
-        read_sensors(self.poses, self.trig, self.env_code, self.phase, self.draws.nest_radius,
+        self._read_sensors(self.poses, self.trig, self.env_code, self.phase, self.draws.nest_radius,
                      self.draws.light_x, self.draws.light_y, self.draws.ir_noise, self.step,
                      m.params, m.ir_axes, m.ir_table, m.ir_table_meta, self._raw)
         return self._raw.copy()
@@ -178,15 +184,16 @@ class Trial:
         """Apply one step's wheel commands (R, 2) and update the world and the outcomes."""
         if self.done:
             raise RuntimeError("the trial is over")
-        wheels = np.asarray(wheels, dtype=np.float64).reshape(self.robots, 2)
+        wheels = np.ascontiguousarray(wheels, dtype=np.float64).reshape(self.robots, 2)
         p = self.model.params
-        self.collisions += world_step(
+        self.collisions += self._world_step(
             self.poses, self.trig, wheels, self.draws.motor_noise, self.step, self.frozen,
             self.blocked_prev, self.blocked_now, self.phase, self.draws.nest_radius,
             self.draws.light_x, self.draws.light_y, p, self.s1, self.s3,
             self.phase2_in_nest, self.visit_run, self.visited)
         self.step += 1
-        self.early_end = bool(ends_early(self.frozen, self.collisions, p)) and self.step < p.steps
+        self.early_end = (bool(self._ends_early(self.frozen, self.collisions, p))
+                          and self.step < p.steps)
 
     def record(self, sequence_index: int = 0, trial_index: int = 0) -> TrialRecord:
         """Return the trial's outcomes and M_ev."""

@@ -9,7 +9,6 @@ Nothing of the model is written here: each wrapper is one call.
 from __future__ import annotations
 
 import numba
-import numpy as np
 from numba import njit
 
 from ..core.ctrnn import CTRNNController, ctrnn_step
@@ -52,35 +51,15 @@ numba.config.CACHE_DIR = _previous_cache_dir
 class CompiledTrial(Trial):
     """core.trial.Trial whose read_sensors and advance run the compiled step functions."""
 
-    def read_sensors(self) -> np.ndarray:
-        m = self.model
-        _read_sensors(self.poses, self.trig, self.env_code, self.phase, self.draws.nest_radius,
-                      self.draws.light_x, self.draws.light_y, self.draws.ir_noise, self.step,
-                      m.params, m.ir_axes, m.ir_table, m.ir_table_meta, self._raw)
-        return self._raw.copy()
-
-    def advance(self, wheels) -> None:
-        if self.done:
-            raise RuntimeError("the trial is over")
-        wheels = np.ascontiguousarray(wheels, dtype=np.float64).reshape(self.robots, 2)
-        p = self.model.params
-        self.collisions += _world_step(
-            self.poses, self.trig, wheels, self.draws.motor_noise, self.step, self.frozen,
-            self.blocked_prev, self.blocked_now, self.phase, self.draws.nest_radius,
-            self.draws.light_x, self.draws.light_y, p, self.s1, self.s3,
-            self.phase2_in_nest, self.visit_run, self.visited)
-        self.step += 1
-        self.early_end = bool(_ends_early(self.frozen, self.collisions, p)) and self.step < p.steps
+    _read_sensors = staticmethod(_read_sensors)
+    _world_step = staticmethod(_world_step)
+    _ends_early = staticmethod(_ends_early)
 
 
 class CompiledCTRNNController(CTRNNController):
     """core.ctrnn.CTRNNController whose act runs the compiled network step."""
 
-    def act(self, raw) -> tuple[float, float]:
-        raw = np.ascontiguousarray(raw, dtype=np.float64).reshape(1, -1)
-        _ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._inputs, self._net,
-                    self._wheels)
-        return float(self._wheels[0, 0]), float(self._wheels[0, 1])
+    _ctrnn_step = staticmethod(_ctrnn_step)
 
 
 _warm = False
