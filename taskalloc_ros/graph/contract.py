@@ -61,3 +61,7 @@ def contract_topics(robots: int) -> dict:
 def sim_time_ns(total_steps: int, cycle_s: float) -> int:
     """Return the simulation time (ns) after `total_steps` cycles since the simulator started."""
     return int(round(total_steps * cycle_s * 1e9))
+
+# The start of the simulator's answer when a trial cannot start because some robot's
+# controller is not matched yet (the manager waits and asks again).
+WAITING_FOR_CONTROLLERS = "waiting for controllers"

@@ -151,8 +151,14 @@ class GraphClient:
         """Start one trial on the simulator and wait for its /fitness message."""
         self._count += 1
         request_id = f"{self._prefix}-{self._count}"
-        resp = self.call(self.start, StartTrial.Request(request_id=request_id, **spec),
-                         "start_trial")
+        request = StartTrial.Request(request_id=request_id, require_all_controllers=True, **spec)
+        resp = self.call(self.start, request, "start_trial")
+        waited = time.monotonic() + self.discovery_timeout
+        while not resp.accepted and resp.reason.startswith(c.WAITING_FOR_CONTROLLERS):
+            if time.monotonic() > waited:  # a controller is gone, or never matched
+                break
+            spin_until(self.executor, lambda: False, 0.1)
+            resp = self.call(self.start, request, "start_trial")
         if not resp.accepted:
             raise GraphError(f"the simulator refused the trial: {resp.reason}")
         deadline, next_check = time.monotonic() + self.trial_deadline, time.monotonic() + 1.0

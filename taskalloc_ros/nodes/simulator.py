@@ -70,7 +70,8 @@ class SimulatorNode(Node):
         spec = TrialSpec(req.request_id, req.run_seed, req.stream, req.generation,
                          req.draw_sequence, req.group_index, req.sequence_index, req.trial_index,
                          req.environment, req.reposition)
-        resp.reason = self.state.check_spec(spec)
+        resp.reason = self.state.check_spec(spec) or (
+            self.unmatched_controllers() if req.require_all_controllers else "")
         resp.accepted = not resp.reason
         if resp.accepted:
             self.last_request = req.request_id
@@ -159,6 +160,18 @@ class SimulatorNode(Node):
         self.markers_pub.publish(trial_markers(self.state.trial, self.state.spec,
                                                convert.time_message(self.now_ns()),
                                                self.body, self.limit))
+
+    def unmatched_controllers(self) -> str:
+        """Return which robots' wheel commands this node does not receive yet ('' if none).
+
+        Discovery is per participant: a manager can see a controller before this node has
+        matched it. A trial starts only when every robot's wheels are matched here.
+        """
+        missing = [r for r, sub in enumerate(self.wheel_subs) if sub.get_publisher_count() == 0]
+        if not missing:
+            return ""
+        return (c.WAITING_FOR_CONTROLLERS + ": "
+                + ", ".join(f"robot_{r}" for r in missing) + " (no matched wheels publisher)")
 
     def publish_phase(self):
         msg = convert.phase_message(self.state.trial, self.state.spec, self.now_ns())
