@@ -180,7 +180,7 @@ def _engine_step_state(trial, controllers):
     return dict(
         phys=np.concatenate([c.phys for c in controllers]),
         state=np.concatenate([c.state for c in controllers]),
-        raw=np.zeros((trial.robots, N_RAW)), inputs=np.zeros(N_RAW), net=np.zeros(N_RAW),
+        raw=np.zeros((trial.robots, N_RAW)), rates=np.zeros(N_RAW),
         wheels=np.zeros((trial.robots, 2)), poses=copy(trial.poses), trig=copy(trial.trig),
         frozen=copy(trial.frozen), blocked_prev=copy(trial.blocked_prev),
         blocked_now=copy(trial.blocked_now), s1=copy(trial.s1), s3=copy(trial.s3),
@@ -211,8 +211,7 @@ def test_compiled_step_equals_the_core_trial_step_from_the_same_state(cfg, genot
         trial.advance(wheels)
         new = step_compiled(k, phase, trial.env_code, draws.nest_radius, draws.light_x,
                             draws.light_y, draws.ir_noise, draws.motor_noise, engine["phys"],
-                            engine["state"], engine["raw"], engine["inputs"], engine["net"],
-                            engine["wheels"], engine["poses"], engine["trig"], engine["frozen"],
+                            engine["state"], engine["raw"], engine["rates"], engine["wheels"], engine["poses"], engine["trig"], engine["frozen"],
                             engine["blocked_prev"], engine["blocked_now"], engine["s1"],
                             engine["s3"], engine["phase2_in_nest"], engine["visit_run"],
                             engine["visited"], p, model.ir_axes, model.ir_table,

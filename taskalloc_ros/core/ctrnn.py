@@ -2,7 +2,8 @@
 
 Gene layout (103 genes in [0, 1]), and the same layout for the decoded parameters:
     [0:55]    w(sensor j -> inter i), row j = sensor neuron, column i = inter-neuron
-    [55:80]   w(inter j -> inter i)
+    [55:80]   w(inter j -> inter i), the same way: [0:80] is one (16, 5) matrix whose rows
+              are the 11 sensor neurons, then the 5 inter-neurons
     [80:90]   w(inter j -> motor m)
     [90:95]   tau of the 5 inter-neurons
     [95]      beta_I, the bias shared by the sensor neurons
@@ -39,6 +40,7 @@ RATE_AT_0, RATE_AT_HALF, RATE_AT_1 = 103, 104, 105
 DT_OVER_TAU = slice(106, 111)
 N_DECODED = 111
 N_STATE = 2 * N_INTER  # potentials y, then the firing rates sigma(y + beta) they give
+N_RATES = N_SENSOR_NEURONS + N_INTER  # the firing rates that feed the inter-neurons
 
 
 def check_genotype(genes, name: str = "genotype") -> np.ndarray:
@@ -109,38 +111,37 @@ def ctrnn_reset(phys, state):
 
 
 @jitable_arrays
-def ctrnn_step(phys, state, raw, table, counts, inputs, net, wheels):
+def ctrnn_step(phys, state, raw, table, counts, rates, wheels):
     """Advance every robot's network one Euler step (eqs 1-3); write (left, right) to wheels.
 
     phys, state, raw and wheels have one row per robot; state holds the 5 inter-neuron
     potentials y and their firing rates. The 11 sensor-neuron inputs I are the means of raw
-    channels given by the config table. inputs (11) and net (5) are scratch space.
+    channels given by the config table. rates (16) is scratch space: the firing rates that
+    feed the inter-neurons this step, 11 sensor neurons then the 5 inter-neurons' previous
+    ones; the weight rows [0:80] are laid out in the same order (see the module docstring).
     """
     for r in range(phys.shape[0]):
-        for i in range(N_SENSOR_NEURONS):
-            total = 0.0
-            for c in range(counts[i]):
-                total += raw[r, table[i, c]]
-            inputs[i] = total / counts[i]
-        for i in range(N_INTER):
-            net[i] = 0.0
+        w = phys[r]
         for j in range(N_SENSOR_NEURONS):                      # eq (1): y_j = g I_j
-            rate = sensor_firing_rate(inputs[j], phys[r, GAIN], phys[r, BETA_I], phys[r, RATE_AT_0],
-                                      phys[r, RATE_AT_HALF], phys[r, RATE_AT_1])
-            for i in range(N_INTER):
-                net[i] += phys[r, j * N_INTER + i] * rate
+            total = 0.0
+            for c in range(counts[j]):
+                total += raw[r, table[j, c]]
+            rates[j] = sensor_firing_rate(total / counts[j], w[GAIN], w[BETA_I], w[RATE_AT_0],
+                                          w[RATE_AT_HALF], w[RATE_AT_1])
         for j in range(N_INTER):
-            rate = state[r, N_INTER + j]
-            for i in range(N_INTER):
-                net[i] += phys[r, 55 + j * N_INTER + i] * rate
+            rates[N_SENSOR_NEURONS + j] = state[r, N_INTER + j]
         for i in range(N_INTER):                               # eq (2), forward Euler
-            state[r, i] += phys[r, 106 + i] * (net[i] - state[r, i])
-            state[r, N_INTER + i] = sigmoid(state[r, i] + phys[r, 96 + i])
+            net = 0.0
+            for j in range(N_SENSOR_NEURONS + N_INTER):
+                net += w[j * N_INTER + i] * rates[j]
+            potential = state[r, i] + w[106 + i] * (net - state[r, i])
+            state[r, i] = potential
+            state[r, N_INTER + i] = sigmoid(potential + w[96 + i])
         for m in range(N_MOTOR):                               # eq (3)
             total = 0.0
             for j in range(N_INTER):
-                total += phys[r, 80 + j * N_MOTOR + m] * state[r, N_INTER + j]
-            wheels[r, m] = 2.0 * sigmoid(total + phys[r, BETA_O]) - 1.0
+                total += w[80 + j * N_MOTOR + m] * state[r, N_INTER + j]
+            wheels[r, m] = 2.0 * sigmoid(total + w[BETA_O]) - 1.0
 
 
 class CTRNNController:
@@ -156,8 +157,7 @@ class CTRNNController:
         self.table, self.counts = sensor_neuron_table(cfg)
         self.state = np.zeros((1, N_STATE))
         ctrnn_reset(self.phys, self.state)
-        self._inputs = np.zeros(N_SENSOR_NEURONS)
-        self._net = np.zeros(N_INTER)
+        self._rates = np.zeros(N_RATES)
         self._wheels = np.zeros((1, N_MOTOR))
 
     def reset(self) -> None:
@@ -167,6 +167,6 @@ class CTRNNController:
     def act(self, raw) -> tuple[float, float]:
         """Return the wheel commands for one step's raw sensor channels."""
         raw = np.ascontiguousarray(raw, dtype=np.float64).reshape(1, -1)
-        self._ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._inputs,
-                         self._net, self._wheels)
+        self._ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._rates,
+                         self._wheels)
         return float(self._wheels[0, 0]), float(self._wheels[0, 1])

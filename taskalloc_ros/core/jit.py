@@ -10,4 +10,13 @@ functions (`@jitable`) are left to LLVM, which inlines them on its own.
 from numba.extending import register_jitable
 
 jitable = register_jitable
-jitable_arrays = register_jitable(inline="always")
+
+
+def jitable_arrays(fn):
+    """Register fn like `jitable`, inlined wherever compiled code calls it.
+
+    A fresh `register_jitable(inline="always")` per function: numba's decorator pops
+    `inline` from the keyword arguments it closes over, so one decorator object shared by
+    several functions inlines only the first of them.
+    """
+    return register_jitable(inline="always")(fn)

@@ -16,10 +16,10 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ..core.ctrnn import N_INTER, N_STATE, ctrnn_reset, ctrnn_step
+from ..core.ctrnn import N_RATES, N_STATE, ctrnn_reset, ctrnn_step
 from ..core.fitness import score_trial
 from ..core.jit import jitable_arrays
-from ..core.params import (N_RAW, N_SENSOR_NEURONS, OUT_COLLISIONS, OUT_EARLY_END,
+from ..core.params import (N_RAW, OUT_COLLISIONS, OUT_EARLY_END,
                            OUT_FROZEN, OUT_M_EV, OUT_P, OUT_S1, OUT_S3, OUT_STEPS_RUN, OUT_TASK,
                            OUT_U)
 from ..core.sensors import read_sensors
@@ -58,7 +58,7 @@ numba.config.CACHE_DIR = str(cache_dir())
 
 @jitable_arrays
 def group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
-               raw, inputs, net, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
+               raw, rates, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
                phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable, ncounts):
     """Run step k of one group's trial; return its new collisions.
 
@@ -68,7 +68,7 @@ def group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, p
     """
     read_sensors(poses, trig, env, phase, radius, light_x, light_y, ir_noise, k, p, axes, table,
                  meta, raw)
-    ctrnn_step(phys, state, raw, ntable, ncounts, inputs, net, wheels)
+    ctrnn_step(phys, state, raw, ntable, ncounts, rates, wheels)
     return world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now,
                       phase, radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run,
                       visited)
@@ -76,12 +76,12 @@ def group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, p
 
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def step_compiled(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
-                  raw, inputs, net, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1,
+                  raw, rates, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1,
                   s3, phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable,
                   ncounts):
     """Run `group_step` once, compiled (for step-by-step comparison with the core's Trial)."""
     return group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys,
-                      state, raw, inputs, net, wheels, poses, trig, frozen, blocked_prev,
+                      state, raw, rates, wheels, poses, trig, frozen, blocked_prev,
                       blocked_now, s1, s3, phase2_in_nest, visit_run, visited, p, axes, table,
                       meta, ntable, ncounts)
 
@@ -99,7 +99,7 @@ def run_sequence_compiled(phys, envs, d, nest_radius, light, phase2, start_poses
     robots = phys.shape[0]
     state, raw, poses, trig, wheels = (work_float[0], work_float[1], work_float[2],
                                        work_float[3], work_float[4])
-    inputs, net = work_float[5, 0], work_float[6, 0]
+    rates = work_float[5, 0]
     s1, s3, phase2_in_nest, visit_run = work_int[0], work_int[1], work_int[2], work_int[3]
     tasks, s1_eff, s3_eff = work_int[4], work_int[5], work_int[6]
     frozen, visited = work_bool[0, 0], work_bool[1, 0]
@@ -134,7 +134,7 @@ def run_sequence_compiled(phys, envs, d, nest_radius, light, phase2, start_poses
         for k in range(p.steps):                      # while not trial.done
             phase = phase_of_step(k, p.phase1_steps, ph2)
             collisions += group_step(k, phase, env, radius, light_x, light_y, trial_ir_noise,
-                                     trial_motor_noise, phys, state, raw, inputs, net, wheels,
+                                     trial_motor_noise, phys, state, raw, rates, wheels,
                                      poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
                                      phase2_in_nest, visit_run, visited, p, axes, table, meta,
                                      ntable, ncounts)
@@ -164,12 +164,12 @@ def run_sequence_compiled(phys, envs, d, nest_radius, light, phase2, start_poses
 def sequence_workspace(robots):
     """Return the (float, int, bool) work arrays of one t-sequence run of `robots` robots.
 
-    float rows: CTRNN state, raw channels, poses, heading (cos, sin), wheels, then two
-    scratch vectors; int rows: the counters and scored outputs; bool: frozen, visited and the
-    two blocked-pair matrices.
+    float rows: CTRNN state, raw channels, poses, heading (cos, sin), wheels, then the
+    network's scratch vector of firing rates; int rows: the counters and scored outputs;
+    bool: frozen, visited and the two blocked-pair matrices.
     """
-    width = max(N_STATE, N_RAW, N_SENSOR_NEURONS, N_INTER, robots)
-    return (np.zeros((7, robots, width)), np.zeros((7, robots), dtype=np.int64),
+    width = max(N_STATE, N_RAW, N_RATES, robots)
+    return (np.zeros((6, robots, width)), np.zeros((7, robots), dtype=np.int64),
             np.zeros((4, robots, robots), dtype=np.bool_))
 
 
