@@ -296,6 +296,11 @@ engine:
     default: 0
     description: Threads of the batch engine (0 = all cores).
     min: 0
+  slots:
+    default: 8
+    description: (group, t-sequence) jobs each engine thread runs side by side; their robots' networks are stepped in one vectorised call. Results do not depend on it.
+    min: 1
+    max: 256
 
 postevaluation:
   sequences_per_type:

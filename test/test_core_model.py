@@ -378,6 +378,33 @@ def test_ctrnn_follows_equations_1_to_3_for_one_step():
     assert controller.act(raw) == pytest.approx(tuple(2 * motor - 1), abs=1e-12)
 
 
+def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same_bits():
+    from decimal import Decimal, localcontext
+
+    from numba import njit
+
+    from taskalloc_ros.core.logistic import exponential, sigmoid
+
+    xs = np.concatenate([np.random.default_rng(4).uniform(-700.0, 700.0, 1500),
+                         np.random.default_rng(5).normal(0.0, 8.0, 1500), [0.0, -0.0, 1e-300]])
+    ours = np.array([exponential(float(x)) for x in xs])
+    with localcontext() as ctx:
+        ctx.prec = 100
+        exact = np.array([float(Decimal(float(x)).exp()) for x in xs])
+    ulps = np.abs(ours - exact) / np.spacing(exact)
+    assert ulps.max() <= 1.0 and (ulps == 0).mean() > 0.6
+
+    @njit
+    def compiled(values, out):
+        for i in range(values.shape[0]):
+            out[i] = sigmoid(values[i])
+
+    out = np.empty_like(xs)
+    compiled(xs, out)
+    assert np.array_equal(out, [sigmoid(float(x)) for x in xs])
+    assert sigmoid(800.0) == 1.0 and 0.0 < sigmoid(-800.0) < 1e-300 and sigmoid(0.0) == 0.5
+
+
 @pytest.mark.parametrize("genes, reason", [
     (np.full(102, 0.5), "103"),
     (np.r_[np.full(102, 0.5), np.nan], "finite"),

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.ctrnn import N_GENES, CTRNNController
+from taskalloc_ros.core.ctrnn import N_GENES, N_SCRATCH, CTRNNController
 from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.model import Model
 from taskalloc_ros.core.params import N_RAW, TASK_F, TASK_P
@@ -178,9 +178,9 @@ def _engine_step_state(trial, controllers):
     """Return copies of a core Trial's and its controllers' state as the engine's arrays."""
     copy = lambda a: np.array(a, copy=True)  # noqa: E731
     return dict(
-        phys=np.concatenate([c.phys for c in controllers]),
-        state=np.concatenate([c.state for c in controllers]),
-        raw=np.zeros((trial.robots, N_RAW)), rates=np.zeros(N_RAW),
+        phys=np.concatenate([c.phys for c in controllers], axis=1),
+        state=np.concatenate([c.state for c in controllers], axis=1),
+        raw=np.zeros((trial.robots, N_RAW)), scratch=np.zeros((N_SCRATCH, trial.robots)),
         wheels=np.zeros((trial.robots, 2)), poses=copy(trial.poses), trig=copy(trial.trig),
         frozen=copy(trial.frozen), blocked_prev=copy(trial.blocked_prev),
         blocked_now=copy(trial.blocked_now), s1=copy(trial.s1), s3=copy(trial.s3),
@@ -211,7 +211,7 @@ def test_compiled_step_equals_the_core_trial_step_from_the_same_state(cfg, genot
         trial.advance(wheels)
         new = step_compiled(k, phase, trial.env_code, draws.nest_radius, draws.light_x,
                             draws.light_y, draws.ir_noise, draws.motor_noise, engine["phys"],
-                            engine["state"], engine["raw"], engine["rates"], engine["wheels"], engine["poses"], engine["trig"], engine["frozen"],
+                            engine["state"], engine["raw"], engine["scratch"], engine["wheels"], engine["poses"], engine["trig"], engine["frozen"],
                             engine["blocked_prev"], engine["blocked_now"], engine["s1"],
                             engine["s3"], engine["phase2_in_nest"], engine["visit_run"],
                             engine["visited"], p, model.ir_axes, model.ir_table,
@@ -220,7 +220,7 @@ def test_compiled_step_equals_the_core_trial_step_from_the_same_state(cfg, genot
         seen_collision |= new > 0
         assert np.array_equal(engine["raw"], raw), f"step {k}: sensors"
         assert np.array_equal(engine["wheels"], np.array(wheels)), f"step {k}: wheels"
-        assert np.array_equal(engine["state"], np.concatenate([c.state for c in controllers])), \
+        assert np.array_equal(engine["state"], np.concatenate([c.state for c in controllers], axis=1)), \
             f"step {k}: network state"
         for name in ("poses", "trig", "frozen", "blocked_prev", "s1", "s3", "phase2_in_nest",
                      "visit_run", "visited"):
@@ -244,3 +244,20 @@ def test_evaluate_command_gives_the_same_records_with_either_engine(tmp_path, ca
         assert main(argv + (["--engine", engine] if engine else [])) == 0
         records[engine] = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert records["core"] == records["batch"] == records[None]      # batch is the default
+
+
+def test_engine_records_do_not_depend_on_slots_or_threads():
+    from taskalloc_ros.engine.batch import set_threads
+
+    groups = np.concatenate([random_groups(40, 5, 5), mixed(41, jitter_genotype(), 3),
+                             mixed(42, jitter_genotype(), 5)])
+    runs = {}
+    for slots, threads in ((1, 1), (3, 2), (8, 1), (64, 2)):
+        cfg = SMALL_NEST.with_overrides({"engine": {"slots": slots, "threads": threads}})
+        runs[slots, threads] = evaluate_groups(groups, cfg, run_seed=5, sequences=SEQUENCES)
+    set_threads(0)
+    first = runs[1, 1]
+    assert first.early_end.any() and not first.early_end.all()   # slots refill at different times
+    for key, other in runs.items():
+        for name in ARRAYS:
+            assert np.array_equal(getattr(first, name), getattr(other, name)), (key, name)

@@ -11,19 +11,21 @@ Gene layout (103 genes in [0, 1]), and the same layout for the decoded parameter
     [101]     beta_O, the bias shared by the motor neurons
     [102]     gain g of the sensor neurons
 Weights and biases map linearly to their ranges, tau = 10^(a + (b - a) * gene), g linearly.
-The decoded vector carries eight more entries: the sensor firing rates for inputs 0, 0.5 and 1
-(camera bits, floor levels and silent IR pairs take these exact values, which spares most of
-the exponentials) and dT / tau of each inter-neuron.
+The decoded vector carries five more entries, dT / tau of each inter-neuron.
+
+The network functions work on *lanes*, one per robot: decoded parameters (N_DECODED, L),
+state (N_STATE, L) and scratch (N_SCRATCH, L) have one column per robot, so every loop over
+robots runs along memory and the engine, which puts the robots of several groups side by side,
+gets vector instructions. A lone controller is one lane.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from .jit import jitable, jitable_arrays
 
 from .config import Config
+from .jit import jitable_arrays
+from .logistic import sigmoid, sigmoid_rows
 from .params import N_MOTOR, N_SENSOR_NEURONS
 
 N_INTER = 5
@@ -36,11 +38,11 @@ BETA_I = 95
 BETA_INTER = slice(96, 101)
 BETA_O = 101
 GAIN = 102
-RATE_AT_0, RATE_AT_HALF, RATE_AT_1 = 103, 104, 105
-DT_OVER_TAU = slice(106, 111)
-N_DECODED = 111
-N_STATE = 2 * N_INTER  # potentials y, then the firing rates sigma(y + beta) they give
+DT_OVER_TAU = slice(103, 108)
+N_DECODED = 108
+N_STATE = 2 * N_INTER  # rows: potentials y, then the firing rates sigma(y + beta) they give
 N_RATES = N_SENSOR_NEURONS + N_INTER  # the firing rates that feed the inter-neurons
+N_SCRATCH = N_RATES + N_MOTOR  # rows: those rates, then the motor neurons' inputs
 
 
 def check_genotype(genes, name: str = "genotype") -> np.ndarray:
@@ -58,7 +60,7 @@ def check_genotype(genes, name: str = "genotype") -> np.ndarray:
 
 
 def decode_genotype(genes, cfg: Config) -> np.ndarray:
-    """Return the network parameters (weights, tau, biases, gain, cached rates) of a genotype."""
+    """Return the network parameters (weights, tau, biases, gain, dT / tau) of a genotype."""
     g = check_genotype(genes)
     ctrnn = cfg["ctrnn"]
     w_lo, w_hi = ctrnn["weight_range"]
@@ -70,78 +72,83 @@ def decode_genotype(genes, cfg: Config) -> np.ndarray:
     phys[TAU] = 10.0 ** (t_lo + (t_hi - t_lo) * g[TAU])
     phys[95:102] = b_lo + (b_hi - b_lo) * g[95:102]
     phys[GAIN] = k_lo + (k_hi - k_lo) * g[GAIN]
-    for slot, value in ((RATE_AT_0, 0.0), (RATE_AT_HALF, 0.5), (RATE_AT_1, 1.0)):
-        phys[slot] = sensor_rate(phys[GAIN] * value + phys[BETA_I])
     phys[DT_OVER_TAU] = float(ctrnn["dt"]) / phys[TAU]
     return phys
 
 
-@jitable
-def sigmoid(x):
-    """Return the firing rate sigma(x) = 1 / (1 + e^-x)."""
-    if x < -700.0:
-        return 0.0
-    return 1.0 / (1.0 + math.exp(-x))
-
-
-def sensor_rate(x: float) -> float:
-    """Return sigma(x) computed exactly as the compiled network does."""
-    return sigmoid(x)
-
-
-@jitable
-def sensor_firing_rate(value, gain, beta_i, rate_at_0, rate_at_half, rate_at_1):
-    """Return sigma(g * I + beta_I) of one sensor neuron (eq 1), cached for I in {0, 0.5, 1}."""
-    if value == 0.0:
-        return rate_at_0
-    if value == 1.0:
-        return rate_at_1
-    if value == 0.5:
-        return rate_at_half
-    return sigmoid(gain * value + beta_i)
+def decode_group(genotypes, cfg: Config) -> np.ndarray:
+    """Return the decoded parameters of a group's genotypes, one column per robot (N_DECODED, R)."""
+    return np.ascontiguousarray(np.stack([decode_genotype(g, cfg) for g in genotypes], axis=1))
 
 
 @jitable_arrays
-def ctrnn_reset(phys, state):
-    """Set every robot's cell potentials to 0 (and the firing rates they imply)."""
-    for r in range(phys.shape[0]):
-        for j in range(N_INTER):
-            state[r, j] = 0.0
-            state[r, N_INTER + j] = sigmoid(phys[r, 96 + j])
+def ctrnn_reset(phys, state, first, last):
+    """Set the cell potentials of lanes first..last-1 to 0 (and the firing rates they imply)."""
+    for j in range(N_INTER):
+        for lane in range(first, last):
+            state[j, lane] = 0.0
+            state[N_INTER + j, lane] = sigmoid(phys[96 + j, lane])
 
 
 @jitable_arrays
-def ctrnn_step(phys, state, raw, table, counts, rates, wheels):
-    """Advance every robot's network one Euler step (eqs 1-3); write (left, right) to wheels.
+def sensor_neurons(phys, raw, table, counts, scratch):
+    """Write sigma(g I_j + beta_I) of the 11 sensor neurons of every lane into scratch[0:11] (eq 1).
 
-    phys, state, raw and wheels have one row per robot; state holds the 5 inter-neuron
-    potentials y and their firing rates. The 11 sensor-neuron inputs I are the means of raw
-    channels given by the config table. rates (16) is scratch space: the firing rates that
-    feed the inter-neurons this step, 11 sensor neurons then the 5 inter-neurons' previous
-    ones; the weight rows [0:80] are laid out in the same order (see the module docstring).
+    I_j is the mean of the raw channels the config table gives sensor neuron j.
     """
-    for r in range(phys.shape[0]):
-        w = phys[r]
-        for j in range(N_SENSOR_NEURONS):                      # eq (1): y_j = g I_j
-            total = 0.0
-            for c in range(counts[j]):
-                total += raw[r, table[j, c]]
-            rates[j] = sensor_firing_rate(total / counts[j], w[GAIN], w[BETA_I], w[RATE_AT_0],
-                                          w[RATE_AT_HALF], w[RATE_AT_1])
-        for j in range(N_INTER):
-            rates[N_SENSOR_NEURONS + j] = state[r, N_INTER + j]
-        for i in range(N_INTER):                               # eq (2), forward Euler
+    lanes = raw.shape[0]
+    for j in range(N_SENSOR_NEURONS):
+        for lane in range(lanes):
+            scratch[j, lane] = 0.0
+        for c in range(counts[j]):
+            channel = table[j, c]
+            for lane in range(lanes):
+                scratch[j, lane] += raw[lane, channel]
+        for lane in range(lanes):
+            scratch[j, lane] = phys[GAIN, lane] * (scratch[j, lane] / counts[j]) + phys[BETA_I, lane]
+    sigmoid_rows(scratch, 0, N_SENSOR_NEURONS)
+
+
+@jitable_arrays
+def inter_neurons(phys, state, scratch):
+    """Advance the 5 inter-neurons of every lane one forward-Euler step of eq (2)."""
+    lanes = state.shape[1]
+    for j in range(N_INTER):                  # the rates of the previous step feed this one
+        for lane in range(lanes):
+            scratch[N_SENSOR_NEURONS + j, lane] = state[N_INTER + j, lane]
+    for i in range(N_INTER):
+        for lane in range(lanes):
             net = 0.0
-            for j in range(N_SENSOR_NEURONS + N_INTER):
-                net += w[j * N_INTER + i] * rates[j]
-            potential = state[r, i] + w[106 + i] * (net - state[r, i])
-            state[r, i] = potential
-            state[r, N_INTER + i] = sigmoid(potential + w[96 + i])
-        for m in range(N_MOTOR):                               # eq (3)
+            for j in range(N_RATES):
+                net += phys[j * N_INTER + i, lane] * scratch[j, lane]
+            potential = state[i, lane] + phys[103 + i, lane] * (net - state[i, lane])
+            state[i, lane] = potential
+            state[N_INTER + i, lane] = potential + phys[96 + i, lane]
+    sigmoid_rows(state, N_INTER, N_STATE)
+
+
+@jitable_arrays
+def motor_neurons(phys, state, scratch, wheels):
+    """Write every lane's wheel commands 2 sigma(sum w y + beta_O) - 1 into wheels (eq 3)."""
+    lanes = state.shape[1]
+    for m in range(N_MOTOR):
+        for lane in range(lanes):
             total = 0.0
             for j in range(N_INTER):
-                total += w[80 + j * N_MOTOR + m] * state[r, N_INTER + j]
-            wheels[r, m] = 2.0 * sigmoid(total + w[BETA_O]) - 1.0
+                total += phys[80 + j * N_MOTOR + m, lane] * state[N_INTER + j, lane]
+            scratch[N_RATES + m, lane] = total + phys[BETA_O, lane]
+    sigmoid_rows(scratch, N_RATES, N_SCRATCH)
+    for m in range(N_MOTOR):
+        for lane in range(lanes):
+            wheels[lane, m] = 2.0 * scratch[N_RATES + m, lane] - 1.0
+
+
+@jitable_arrays
+def ctrnn_step(phys, state, raw, table, counts, scratch, wheels):
+    """Advance every lane's network one step (eqs 1-3): raw (L, 18) in, wheels (L, 2) out."""
+    sensor_neurons(phys, raw, table, counts, scratch)
+    inter_neurons(phys, state, scratch)
+    motor_neurons(phys, state, scratch, wheels)
 
 
 class CTRNNController:
@@ -153,20 +160,20 @@ class CTRNNController:
         from .params import sensor_neuron_table
 
         self.genes = check_genotype(genes)
-        self.phys = decode_genotype(self.genes, cfg)[None, :]  # one row: this robot
+        self.phys = decode_genotype(self.genes, cfg)[:, None]  # one lane: this robot
         self.table, self.counts = sensor_neuron_table(cfg)
-        self.state = np.zeros((1, N_STATE))
-        ctrnn_reset(self.phys, self.state)
-        self._rates = np.zeros(N_RATES)
+        self.state = np.zeros((N_STATE, 1))
+        ctrnn_reset(self.phys, self.state, 0, 1)
+        self._scratch = np.zeros((N_SCRATCH, 1))
         self._wheels = np.zeros((1, N_MOTOR))
 
     def reset(self) -> None:
         """Set every cell potential to 0 (start of a t-sequence)."""
-        ctrnn_reset(self.phys, self.state)
+        ctrnn_reset(self.phys, self.state, 0, 1)
 
     def act(self, raw) -> tuple[float, float]:
         """Return the wheel commands for one step's raw sensor channels."""
         raw = np.ascontiguousarray(raw, dtype=np.float64).reshape(1, -1)
-        self._ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._rates,
+        self._ctrnn_step(self.phys, self.state, raw, self.table, self.counts, self._scratch,
                          self._wheels)
         return float(self._wheels[0, 0]), float(self._wheels[0, 1])

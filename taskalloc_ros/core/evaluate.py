@@ -12,7 +12,7 @@ from typing import Sequence
 import numpy as np
 
 from .config import Config
-from .ctrnn import N_GENES, CTRNNController, check_genotype, decode_genotype
+from .ctrnn import N_GENES, CTRNNController, check_genotype, decode_group
 from .fitness import F_bar, L_bar, M_bar
 from .model import Model
 from .params import (OUT_COLLISIONS, OUT_EARLY_END, OUT_FROZEN, OUT_M_EV, OUT_P, OUT_S1, OUT_S3,
@@ -212,11 +212,12 @@ def evaluate_groups(groups, cfg: Config, *, run_seed: int, generation: int = 0,
     model = Model.from_config(cfg)
     n_groups, robots = groups.shape[0], groups.shape[1]
     draws = build_draws(cfg, n_groups, robots, sequences, run_seed, generation, stream)
-    phys = np.ascontiguousarray(np.array([[decode_genotype(x, cfg) for x in group] for group in groups]))
+    networks = np.ascontiguousarray(np.array([decode_group(group, cfg) for group in groups]))
     envs = np.array([[ENVIRONMENTS[ch] for ch in s] for s in sequences], dtype=np.int64)
     outputs = _empty_outputs(n_groups, len(sequences), len(sequences[0]), robots)
     set_threads(int(cfg["engine"]["threads"]))
-    run_jobs(phys, envs, draws.draw_of_job, draws.nest_radius, draws.light, draws.phase2,
+    run_jobs(networks, envs, draws.draw_of_job, draws.nest_radius, draws.light, draws.phase2,
              draws.start_poses, draws.ir_noise, draws.motor_noise, model.params, model.ir_axes,
-             model.ir_table, model.ir_table_meta, model.neuron_table, model.neuron_counts, *outputs)
+             model.ir_table, model.ir_table_meta, model.neuron_table, model.neuron_counts, *outputs,
+             slots=int(cfg["engine"]["slots"]))
     return _evaluation_from_arrays(sequences, *outputs, draws.phase2[draws.draw_of_job])

@@ -1,9 +1,13 @@
 """The batch engine: many groups x t-sequences at once, compiled with numba, on every core.
 
 It runs the reference core's own per-step functions (sensors, CTRNN, kinematics, collisions,
-counters, scoring: all `register_jitable`), compiled, inside one parallel loop over
-(group, t-sequence) jobs. The only code written again here is the loop over trials and steps,
-which mirrors `core.trial.run_sequence` line for line; the parity tests hold the two equal.
+counters, scoring: all `register_jitable`), compiled. Each thread takes its share of the
+(group, t-sequence) jobs and runs several of them side by side, in *slots*: every cycle it
+reads the sensors of each slot's group, steps the networks of all slots' robots in one call
+(one lane per robot, so the loops over robots are long enough for vector instructions), then
+moves each slot's group. A slot whose t-sequence is over takes the thread's next job. Per
+slot, this is the loop of `core.trial.run_sequence` line for line; the parity tests hold
+the two equal.
 """
 
 from __future__ import annotations
@@ -16,14 +20,13 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ..core.ctrnn import N_RATES, N_STATE, ctrnn_reset, ctrnn_step
+from ..core.ctrnn import N_DECODED, N_SCRATCH, N_STATE, ctrnn_reset, ctrnn_step
 from ..core.fitness import score_trial
 from ..core.jit import jitable_arrays
-from ..core.params import (N_RAW, OUT_COLLISIONS, OUT_EARLY_END,
-                           OUT_FROZEN, OUT_M_EV, OUT_P, OUT_S1, OUT_S3, OUT_STEPS_RUN, OUT_TASK,
-                           OUT_U)
-from ..core.sensors import read_sensors
+from ..core.params import (N_RAW, OUT_COLLISIONS, OUT_EARLY_END, OUT_FROZEN, OUT_M_EV, OUT_P,
+                           OUT_S1, OUT_S3, OUT_STEPS_RUN, OUT_TASK, OUT_U)
 from ..core.robot import heading_trig
+from ..core.sensors import read_sensors
 from ..core.trial import ends_early, phase_of_step, world_step
 
 
@@ -48,27 +51,29 @@ def cache_dir() -> Path:
     return Path(root) / "numba" / _source_fingerprint()
 
 
-# Jobs (group x sequence) a thread takes at a time: single jobs balance trials that end
-# early and threads that the machine's other processes slow down.
-JOB_CHUNK = 1
-
 _previous_cache_dir = numba.config.CACHE_DIR
 numba.config.CACHE_DIR = str(cache_dir())
+
+# Slot bookkeeping, one column per slot: the job, its trial, the trial's step, the trial's
+# collisions, whether the next trial re-places the robots (core.trial.needs_repositioning),
+# and the job's group, t-sequence and draw set.
+JOB, TRIAL, STEP, COLLISIONS, REPOSITION, GROUP, SEQUENCE, DRAW = range(8)
+IDLE = -1
 
 
 @jitable_arrays
 def group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
-               raw, rates, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
+               raw, scratch, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
                phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable, ncounts):
-    """Run step k of one group's trial; return its new collisions.
+    """Run step k of one group's trial (one lane per robot); return its new collisions.
 
     The same three calls as one cycle of `core.trial.run_sequence`: `Trial.read_sensors`,
     every robot's `CTRNNController.act` (here all robots' networks at once) and
-    `Trial.advance`.
+    `Trial.advance`. The slot loop below makes the same calls, the networks of all slots in one.
     """
     read_sensors(poses, trig, env, phase, radius, light_x, light_y, ir_noise, k, p, axes, table,
                  meta, raw)
-    ctrnn_step(phys, state, raw, ntable, ncounts, rates, wheels)
+    ctrnn_step(phys, state, raw, ntable, ncounts, scratch, wheels)
     return world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now,
                       phase, radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run,
                       visited)
@@ -76,128 +81,198 @@ def group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, p
 
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def step_compiled(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
-                  raw, rates, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1,
-                  s3, phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable,
-                  ncounts):
+                  raw, scratch, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
+                  phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable, ncounts):
     """Run `group_step` once, compiled (for step-by-step comparison with the core's Trial)."""
     return group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys,
-                      state, raw, rates, wheels, poses, trig, frozen, blocked_prev,
+                      state, raw, scratch, wheels, poses, trig, frozen, blocked_prev,
                       blocked_now, s1, s3, phase2_in_nest, visit_run, visited, p, axes, table,
                       meta, ntable, ncounts)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
-def run_sequence_compiled(phys, envs, d, nest_radius, light, phase2, start_poses, ir_noise,
-                          motor_noise, p, axes, table, meta, ntable, ncounts, work_float,
-                          work_int, work_bool, out_float, out_int, out_robot):
-    """Run one t-sequence of one group (phys: (R, N_DECODED) decoded parameters) into the outputs.
+def act_compiled(phys, state, raw, ntable, ncounts, scratch, wheels):
+    """Run `ctrnn_step` on every lane, compiled on its own.
 
-    Compiled without numba's reference counting (`_nrt=False`): it allocates nothing (its
-    state arrays are rows of the work arrays of `sequence_workspace`), so the arrays passed to
-    the core's step functions in the inner loop cost no atomic increments and decrements.
+    A function of its own, so that LLVM vectorises its loops over lanes: inlined into the slot
+    loop, most of them stay scalar (measured: 2x slower).
     """
-    robots = phys.shape[0]
-    state, raw, poses, trig, wheels = (work_float[0], work_float[1], work_float[2],
-                                       work_float[3], work_float[4])
-    rates = work_float[5, 0]
-    s1, s3, phase2_in_nest, visit_run = work_int[0], work_int[1], work_int[2], work_int[3]
-    tasks, s1_eff, s3_eff = work_int[4], work_int[5], work_int[6]
-    frozen, visited = work_bool[0, 0], work_bool[1, 0]
-    blocked_prev, blocked_now = work_bool[2], work_bool[3]
-    ctrnn_reset(phys, state)                          # a t-sequence starts from rest
-    reposition = True                                 # core.trial.needs_repositioning
-    for v in range(envs.shape[0]):
-        if reposition:
-            for r in range(robots):
-                for c in range(3):
-                    poses[r, c] = start_poses[d, v, r, c]
-        heading_trig(poses, trig)                     # Trial.__init__
+    ctrnn_step(phys, state, raw, ntable, ncounts, scratch, wheels)
+
+
+@njit(nogil=True, _nrt=False, inline="always")
+def start_trial(slot, start_poses, draw, v, poses, trig, frozen, visited, blocked_prev, counters,
+                book):
+    """Begin trial v of a slot's t-sequence: re-place if due, clear counters (Trial.__init__)."""
+    if book[REPOSITION, slot]:
+        for r in range(poses.shape[1]):
+            for c in range(3):
+                poses[slot, r, c] = start_poses[draw, v, r, c]
+    heading_trig(poses[slot], trig[slot])
+    for r in range(poses.shape[1]):
+        frozen[slot, r] = False
+        visited[slot, r] = False
+        for row in range(counters.shape[0]):
+            counters[row, slot, r] = 0
+        for q in range(poses.shape[1]):
+            blocked_prev[slot, r, q] = False
+    book[TRIAL, slot] = v
+    book[STEP, slot] = 0
+    book[COLLISIONS, slot] = 0
+
+
+@njit(nogil=True, _nrt=False, inline="always")
+def load_job(slot, job, sequences, draw_of_job, networks, phys, state, start_poses, poses, trig,
+             frozen, visited, blocked_prev, counters, book):
+    """Put job (group x sequence) in a slot: its networks in the slot's lanes, from rest."""
+    robots = poses.shape[1]
+    g, s = job // sequences, job % sequences
+    for row in range(phys.shape[0]):
         for r in range(robots):
-            frozen[r] = False
-            visited[r] = False
-            s1[r] = 0
-            s3[r] = 0
-            phase2_in_nest[r] = 0
-            visit_run[r] = 0
-            for q in range(robots):
-                blocked_prev[r, q] = False
-        env = envs[v]
-        radius = nest_radius[d, v]
-        light_x = light[d, v, 0]
-        light_y = light[d, v, 1]
-        ph2 = phase2[d, v]
-        trial_ir_noise = ir_noise[d, v]
-        trial_motor_noise = motor_noise[d, v]
-        collisions = 0
-        steps_run = 0
-        early = False
-        for k in range(p.steps):                      # while not trial.done
-            phase = phase_of_step(k, p.phase1_steps, ph2)
-            collisions += group_step(k, phase, env, radius, light_x, light_y, trial_ir_noise,
-                                     trial_motor_noise, phys, state, raw, rates, wheels,
-                                     poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
-                                     phase2_in_nest, visit_run, visited, p, axes, table, meta,
-                                     ntable, ncounts)
+            phys[row, slot * robots + r] = networks[g, row, r]
+    ctrnn_reset(phys, state, slot * robots, (slot + 1) * robots)   # a t-sequence starts from rest
+    book[JOB, slot] = job
+    book[GROUP, slot] = g
+    book[SEQUENCE, slot] = s
+    book[DRAW, slot] = draw_of_job[g, s]
+    book[REPOSITION, slot] = 1
+    start_trial(slot, start_poses, book[DRAW, slot], 0, poses, trig, frozen, visited,
+                blocked_prev, counters, book)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def run_slots_compiled(jobs, networks, envs, draw_of_job, nest_radius, light, phase2,
+                       start_poses, ir_noise, motor_noise, p, axes, table, meta, ntable,
+                       ncounts, phys, state, scratch, raw, wheels, poses, trig, flags, blocked,
+                       counters, scored, book, out_float, out_int, out_robot):
+    """Run the given jobs (indices g * S + s) through the slots; write their outputs (G, S, ...).
+
+    Compiled without numba's reference counting (`_nrt=False`): it allocates nothing (the
+    work arrays come from `slot_workspace`), so the arrays passed to the core's step functions
+    in the inner loop cost no atomic increments and decrements.
+    """
+    slots, robots = poses.shape[0], poses.shape[1]
+    sequences, trials = envs.shape[0], envs.shape[1]
+    frozen, visited = flags[0], flags[1]
+    blocked_prev, blocked_now = blocked[0], blocked[1]
+    s1, s3, phase2_in_nest, visit_run = counters[0], counters[1], counters[2], counters[3]
+    tasks, s1_eff, s3_eff = scored[0], scored[1], scored[2]
+    taken = 0
+    active = 0
+    for slot in range(slots):
+        book[JOB, slot] = IDLE
+        if taken < jobs.shape[0]:
+            load_job(slot, jobs[taken], sequences, draw_of_job, networks, phys, state,
+                     start_poses, poses, trig, frozen, visited, blocked_prev, counters, book)
+            taken += 1
+            active += 1
+    while active > 0:
+        for slot in range(slots):                     # Trial.read_sensors, per group
+            if book[JOB, slot] == IDLE:
+                continue
+            v, k = book[TRIAL, slot], book[STEP, slot]
+            s, d = book[SEQUENCE, slot], book[DRAW, slot]
+            read_sensors(poses[slot], trig[slot], envs[s, v],
+                         phase_of_step(k, p.phase1_steps, phase2[d, v]), nest_radius[d, v],
+                         light[d, v, 0], light[d, v, 1], ir_noise[d, v], k, p, axes, table,
+                         meta, raw[slot * robots:(slot + 1) * robots])
+        act_compiled(phys, state, raw, ntable, ncounts, scratch, wheels)  # every robot's act
+        for slot in range(slots):                     # Trial.advance, per group
+            if book[JOB, slot] == IDLE:
+                continue
+            v, k = book[TRIAL, slot], book[STEP, slot]
+            s, d = book[SEQUENCE, slot], book[DRAW, slot]
+            g = book[GROUP, slot]
+            book[COLLISIONS, slot] += world_step(
+                poses[slot], trig[slot], wheels[slot * robots:(slot + 1) * robots],
+                motor_noise[d, v], k, frozen[slot], blocked_prev[slot], blocked_now[slot],
+                phase_of_step(k, p.phase1_steps, phase2[d, v]), nest_radius[d, v],
+                light[d, v, 0], light[d, v, 1], p, s1[slot], s3[slot], phase2_in_nest[slot],
+                visit_run[slot], visited[slot])
             steps_run = k + 1
-            if ends_early(frozen, collisions, p) and steps_run < p.steps:
-                early = True
-                break
-        m_ev, u, penalty = score_trial(frozen, visited, phase2_in_nest, ph2, s1, s3, collisions,
-                                       env, p, tasks, s1_eff, s3_eff)   # Trial.record
-        out_float[v, OUT_M_EV] = m_ev
-        out_float[v, OUT_U] = u
-        out_float[v, OUT_P] = penalty
-        out_int[v, OUT_COLLISIONS] = collisions
-        out_int[v, OUT_STEPS_RUN] = steps_run
-        out_int[v, OUT_EARLY_END] = 1 if early else 0
-        any_frozen = False
-        for r in range(robots):
-            out_robot[v, OUT_S1, r] = s1_eff[r]
-            out_robot[v, OUT_S3, r] = s3_eff[r]
-            out_robot[v, OUT_TASK, r] = tasks[r]
-            out_robot[v, OUT_FROZEN, r] = 1 if frozen[r] else 0
-            any_frozen = any_frozen or frozen[r]
-        reposition = early or any_frozen
+            book[STEP, slot] = steps_run
+            early = ends_early(frozen[slot], book[COLLISIONS, slot], p) and steps_run < p.steps
+            if not early and steps_run < p.steps:
+                continue
+            m_ev, u, penalty = score_trial(frozen[slot], visited[slot], phase2_in_nest[slot],
+                                           phase2[d, v], s1[slot], s3[slot],
+                                           book[COLLISIONS, slot], envs[s, v], p, tasks,
+                                           s1_eff, s3_eff)   # Trial.record
+            out_float[g, s, v, OUT_M_EV] = m_ev
+            out_float[g, s, v, OUT_U] = u
+            out_float[g, s, v, OUT_P] = penalty
+            out_int[g, s, v, OUT_COLLISIONS] = book[COLLISIONS, slot]
+            out_int[g, s, v, OUT_STEPS_RUN] = steps_run
+            out_int[g, s, v, OUT_EARLY_END] = 1 if early else 0
+            any_frozen = False
+            for r in range(robots):
+                out_robot[g, s, v, OUT_S1, r] = s1_eff[r]
+                out_robot[g, s, v, OUT_S3, r] = s3_eff[r]
+                out_robot[g, s, v, OUT_TASK, r] = tasks[r]
+                out_robot[g, s, v, OUT_FROZEN, r] = 1 if frozen[slot, r] else 0
+                any_frozen = any_frozen or frozen[slot, r]
+            book[REPOSITION, slot] = 1 if (early or any_frozen) else 0
+            if v + 1 < trials:
+                start_trial(slot, start_poses, d, v + 1, poses, trig, frozen, visited,
+                            blocked_prev, counters, book)
+            elif taken < jobs.shape[0]:
+                load_job(slot, jobs[taken], sequences, draw_of_job, networks, phys, state,
+                         start_poses, poses, trig, frozen, visited, blocked_prev, counters, book)
+                taken += 1
+            else:
+                book[JOB, slot] = IDLE
+                active -= 1
 
 
 @njit(cache=True, nogil=True)
-def sequence_workspace(robots):
-    """Return the (float, int, bool) work arrays of one t-sequence run of `robots` robots.
+def slot_workspace(slots, robots):
+    """Return the work arrays of `slots` slots of `robots` robots, for `run_slots_compiled`.
 
-    float rows: CTRNN state, raw channels, poses, heading (cos, sin), wheels, then the
-    network's scratch vector of firing rates; int rows: the counters and scored outputs;
-    bool: frozen, visited and the two blocked-pair matrices.
+    Per lane (slots x robots): decoded networks, network state and scratch (one column per
+    lane), raw channels and wheels (one row per lane); per slot: poses, heading (cos, sin),
+    the frozen/visited flags, the two blocked-pair matrices, the four step counters; the
+    scored outputs of one trial; and the slots' bookkeeping.
     """
-    width = max(N_STATE, N_RAW, N_RATES, robots)
-    return (np.zeros((6, robots, width)), np.zeros((7, robots), dtype=np.int64),
-            np.zeros((4, robots, robots), dtype=np.bool_))
+    lanes = slots * robots
+    return (np.zeros((N_DECODED, lanes)), np.zeros((N_STATE, lanes)),
+            np.zeros((N_SCRATCH, lanes)), np.zeros((lanes, N_RAW)), np.zeros((lanes, 2)),
+            np.zeros((slots, robots, 3)), np.zeros((slots, robots, 2)),
+            np.zeros((2, slots, robots), dtype=np.bool_),
+            np.zeros((2, slots, robots, robots), dtype=np.bool_),
+            np.zeros((4, slots, robots), dtype=np.int64), np.zeros((3, robots), dtype=np.int64),
+            np.zeros((8, slots), dtype=np.int64))
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_jobs_compiled(phys, envs, draw_of_job, nest_radius, light, phase2, start_poses,
-                      ir_noise, motor_noise, p, axes, table, meta, ntable, ncounts, out_float,
-                      out_int, out_robot):
-    """Run every (group, sequence) job in parallel; outputs have leading axes (G, S)."""
-    groups = phys.shape[0]
-    sequences = envs.shape[0]
-    for job in prange(groups * sequences):
-        g = job // sequences
-        s = job % sequences
-        work_float, work_int, work_bool = sequence_workspace(phys.shape[1])
-        run_sequence_compiled(phys[g], envs[s], draw_of_job[g, s], nest_radius, light, phase2,
-                              start_poses, ir_noise, motor_noise, p, axes, table, meta,
-                              ntable, ncounts, work_float, work_int, work_bool,
-                              out_float[g, s], out_int[g, s], out_robot[g, s])
+def run_jobs_compiled(networks, envs, draw_of_job, nest_radius, light, phase2, start_poses,
+                      ir_noise, motor_noise, p, axes, table, meta, ntable, ncounts, workers,
+                      slots, out_float, out_int, out_robot):
+    """Share the (group, sequence) jobs among `workers` threads, each running `slots` at once."""
+    n_jobs = networks.shape[0] * envs.shape[0]
+    for w in prange(workers):
+        jobs = np.arange(w, n_jobs, workers)
+        (phys, state, scratch, raw, wheels, poses, trig, flags, blocked, counters, scored,
+         book) = slot_workspace(max(1, min(slots, jobs.shape[0])), networks.shape[2])
+        run_slots_compiled(jobs, networks, envs, draw_of_job, nest_radius, light, phase2,
+                           start_poses, ir_noise, motor_noise, p, axes, table, meta, ntable,
+                           ncounts, phys, state, scratch, raw, wheels, poses, trig, flags,
+                           blocked, counters, scored, book, out_float, out_int, out_robot)
 
 
 numba.config.CACHE_DIR = _previous_cache_dir
 
 
-def run_jobs(*args) -> None:
-    """Run `run_jobs_compiled(*args)`, JOB_CHUNK jobs at a time per thread."""
-    previous = numba.set_parallel_chunksize(JOB_CHUNK)
+def run_jobs(networks, envs, draw_of_job, nest_radius, light, phase2, start_poses, ir_noise,
+             motor_noise, p, axes, table, meta, ntable, ncounts, out_float, out_int, out_robot,
+             slots: int) -> None:
+    """Run every (group, sequence) job, one share per thread in use, `slots` jobs side by side."""
+    n_jobs = networks.shape[0] * envs.shape[0]
+    workers = max(1, min(numba.get_num_threads(), n_jobs))
+    previous = numba.set_parallel_chunksize(1)
     try:
-        run_jobs_compiled(*args)
+        run_jobs_compiled(networks, envs, draw_of_job, nest_radius, light, phase2, start_poses,
+                          ir_noise, motor_noise, p, axes, table, meta, ntable, ncounts, workers,
+                          int(slots), out_float, out_int, out_robot)
     finally:
         numba.set_parallel_chunksize(previous)
 

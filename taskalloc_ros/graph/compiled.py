@@ -41,8 +41,8 @@ def _ends_early(frozen, collisions, p):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _ctrnn_step(phys, state, raw, table, counts, rates, wheels):
-    ctrnn_step(phys, state, raw, table, counts, rates, wheels)
+def _ctrnn_step(phys, state, raw, table, counts, scratch, wheels):
+    ctrnn_step(phys, state, raw, table, counts, scratch, wheels)
 
 
 numba.config.CACHE_DIR = _previous_cache_dir

@@ -109,9 +109,15 @@ def echo(node, executor, topic: str, *, count: int = 1, timeout_s: float = 10.0)
 
 
 def hz(node, executor, topic: str, *, duration_s: float = 2.0, timeout_s: float = 10.0) -> dict:
-    """Return the rate statistics of `topic` over `duration_s` of listening."""
+    """Return the rate statistics of `topic` over `duration_s` of listening.
+
+    Listening starts at the first message (waited for up to `timeout_s`), as `ros2 topic hz`
+    reports nothing before one arrives: a topic seen in the graph can take a moment more to
+    match this subscriber with its publisher.
+    """
     stamps = []
     subscribe(node, executor, topic, lambda _m: stamps.append(time.monotonic()),
               timeout_s=timeout_s)
-    spin_until(executor, lambda: False, duration_s, step_s=0.02)
+    if spin_until(executor, lambda: bool(stamps), timeout_s, step_s=0.02):
+        spin_until(executor, lambda: False, duration_s, step_s=0.02)
     return rate_stats(stamps)

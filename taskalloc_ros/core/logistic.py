@@ -1,0 +1,74 @@
+"""The firing-rate function of eqs (1)-(3), sigma(x) = 1 / (1 + e^-x), bit for bit the same in
+the interpreted core and in the compiled engine.
+
+The engine evaluates sigma for every robot of several groups in one loop, which the compiler
+turns into vector instructions; a call to the C library's exp would stop that (and its result
+is not specified to the last bit across libraries). So the exponential is written out here,
+with IEEE double additions and multiplications only, which Python's floats and the compiled
+code carry out identically:
+
+    e^x = 2^(k/64) * e^r,   k = round(64 x / ln 2),   r = x - k ln(2)/64,   |r| <= ln(2)/128,
+
+with e^r - 1 a degree-5 Taylor polynomial (truncation error below 2^-54), ln(2)/64 split in a
+high part whose product with k is exact and a low part, and 2^(j/64) from a table computed with
+60-digit decimal arithmetic, so correctly rounded on every machine. The result is within 1 ulp
+of the exact exponential (`test_core_model` checks it against a 100-digit reference).
+
+Arguments of sigma are clamped to [-700, 700]: beyond +37 sigma is 1.0 to double precision
+anyway, and below -700 it is under 1e-304.
+"""
+
+from __future__ import annotations
+
+import math
+from decimal import Decimal, localcontext
+
+import numpy as np
+
+from .jit import jitable, jitable_arrays
+
+TABLE_BITS = 6
+TABLE_SIZE = 1 << TABLE_BITS
+SIGMOID_CLAMP = 700.0
+
+
+def _exact_tables():
+    """Return 2^(j/64) for j < 64, the split ln(2)/64 and 64/ln(2), from 60-digit decimals."""
+    with localcontext() as ctx:
+        ctx.prec = 60
+        fractions = np.array([float(Decimal(2) ** (Decimal(j) / TABLE_SIZE))
+                              for j in range(TABLE_SIZE)])
+        step = Decimal(2).ln() / TABLE_SIZE
+        step_hi = math.ldexp(math.floor(math.ldexp(float(step), 39)), -39)  # 33 significant bits
+        return fractions, float(1 / step), step_hi, float(step - Decimal(step_hi))
+
+
+POW2_FRACTIONS, INV_STEP, STEP_HI, STEP_LO = _exact_tables()
+# 2^e for every e that e^x needs on the clamped domain (k >> 6 spans about +-1010).
+POW2_MIN_EXPONENT = -1012
+POW2 = np.array([math.ldexp(1.0, e) for e in range(POW2_MIN_EXPONENT, 1012)])
+
+
+@jitable
+def exponential(x):
+    """Return e^x for |x| <= 700 (within 1 ulp), from table, polynomial and exact scaling."""
+    k = math.floor(x * INV_STEP + 0.5)
+    r = (x - k * STEP_HI) - k * STEP_LO
+    e_r_minus_1 = r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))))
+    scale = POW2_FRACTIONS[k & (TABLE_SIZE - 1)]
+    return (scale + scale * e_r_minus_1) * POW2[(k >> TABLE_BITS) - POW2_MIN_EXPONENT]
+
+
+@jitable
+def sigmoid(x):
+    """Return the firing rate sigma(x) = 1 / (1 + e^-x)."""
+    x = min(max(x, -SIGMOID_CLAMP), SIGMOID_CLAMP)
+    return 1.0 / (1.0 + exponential(-x))
+
+
+@jitable_arrays
+def sigmoid_rows(block, first, last):
+    """Replace rows first..last-1 of a 2-D array by their sigmoids (one loop over each row)."""
+    for row in range(first, last):
+        for lane in range(block.shape[1]):
+            block[row, lane] = sigmoid(block[row, lane])
