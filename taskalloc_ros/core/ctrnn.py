@@ -11,7 +11,9 @@ Gene layout (103 genes in [0, 1]), and the same layout for the decoded parameter
     [101]     beta_O, the bias shared by the motor neurons
     [102]     gain g of the sensor neurons
 Weights and biases map linearly to their ranges, tau = 10^(a + (b - a) * gene), g linearly.
-The decoded vector carries five more entries, dT / tau of each inter-neuron.
+The decoded vector carries seven more entries: dT / tau of each inter-neuron, and the sensor
+firing rate for inputs 0 and 1 (a camera bit is always one of these: rows of such inputs take
+the rate from here instead of computing sigma again; the same bits either way).
 
 The network functions work on *lanes*, one per robot: decoded parameters (N_DECODED, L),
 state (N_STATE, L) and scratch (N_SCRATCH, L) have one column per robot, so every loop over
@@ -39,7 +41,8 @@ BETA_INTER = slice(96, 101)
 BETA_O = 101
 GAIN = 102
 DT_OVER_TAU = slice(103, 108)
-N_DECODED = 108
+RATE_AT_0, RATE_AT_1 = 108, 109
+N_DECODED = 110
 N_STATE = 2 * N_INTER  # rows: potentials y, then the firing rates sigma(y + beta) they give
 N_RATES = N_SENSOR_NEURONS + N_INTER  # the firing rates that feed the inter-neurons
 N_SCRATCH = N_RATES + N_MOTOR  # rows: those rates, then the motor neurons' inputs
@@ -73,6 +76,8 @@ def decode_genotype(genes, cfg: Config) -> np.ndarray:
     phys[95:102] = b_lo + (b_hi - b_lo) * g[95:102]
     phys[GAIN] = k_lo + (k_hi - k_lo) * g[GAIN]
     phys[DT_OVER_TAU] = float(ctrnn["dt"]) / phys[TAU]
+    phys[RATE_AT_0] = sigmoid(phys[GAIN] * 0.0 + phys[BETA_I])
+    phys[RATE_AT_1] = sigmoid(phys[GAIN] * 1.0 + phys[BETA_I])
     return phys
 
 
@@ -94,7 +99,8 @@ def ctrnn_reset(phys, state, first, last):
 def sensor_neurons(phys, raw, table, counts, scratch):
     """Write sigma(g I_j + beta_I) of the 11 sensor neurons of every lane into scratch[0:11] (eq 1).
 
-    I_j is the mean of the raw channels the config table gives sensor neuron j.
+    I_j is the mean of the raw channels the config table gives sensor neuron j. A row whose
+    inputs are all 0 or 1 (camera bits) takes the rates decoded for those inputs.
     """
     lanes = raw.shape[0]
     for j in range(N_SENSOR_NEURONS):
@@ -104,9 +110,20 @@ def sensor_neurons(phys, raw, table, counts, scratch):
             channel = table[j, c]
             for lane in range(lanes):
                 scratch[j, lane] += raw[lane, channel]
+        others = 0
         for lane in range(lanes):
-            scratch[j, lane] = phys[GAIN, lane] * (scratch[j, lane] / counts[j]) + phys[BETA_I, lane]
-    sigmoid_rows(scratch, 0, N_SENSOR_NEURONS)
+            scratch[j, lane] = scratch[j, lane] / counts[j]
+            others += (scratch[j, lane] != 0.0) & (scratch[j, lane] != 1.0)
+        if others == 0:
+            for lane in range(lanes):
+                if scratch[j, lane] == 0.0:
+                    scratch[j, lane] = phys[RATE_AT_0, lane]
+                else:
+                    scratch[j, lane] = phys[RATE_AT_1, lane]
+            continue
+        for lane in range(lanes):
+            scratch[j, lane] = phys[GAIN, lane] * scratch[j, lane] + phys[BETA_I, lane]
+        sigmoid_rows(scratch, j, j + 1)
 
 
 @jitable_arrays
