@@ -17,7 +17,7 @@ from taskalloc_ros.core.fitness import (F_bar, L_bar, M_bar, allocation_score, c
 from taskalloc_ros.core.model import Model
 from taskalloc_ros.core.params import CAMERA, ENV_A, ENV_B, FLOOR, TASK_F, TASK_NONE, TASK_P
 from taskalloc_ros.core.randomness import TrialDraws, draw_trial, sequence_draws, trial_rng
-from taskalloc_ros.core.robot import drive, freeze_outside_arena, move_group
+from taskalloc_ros.core.robot import MOTION_ROWS, MOVE_ROWS, drive, freeze_outside_arena, move_group
 from taskalloc_ros.core.sensors import read_sensors
 from taskalloc_ros.core.trial import Trial, count_nest_and_site, phase_of_step, run_sequence
 
@@ -169,14 +169,16 @@ def test_a_move_into_another_robot_is_undone_and_counted_once_per_contact():
     prev, now = np.zeros((2, 2), bool), np.zeros((2, 2), bool)
     noise = np.zeros((3, 2, 2))
     wheels = np.array([[1.0, 1.0], [0.0, 0.0]])
-    counts = [move_group(poses, trig, wheels, noise, k, frozen, prev, now, P) for k in range(3)]
+    motion, moves = np.zeros((MOTION_ROWS, 2)), np.zeros((MOVE_ROWS, 2))
+    counts = [move_group(poses, trig, wheels, noise[k], frozen, prev, now, P, motion, moves)
+              for k in range(3)]
     assert counts == [1, 0, 0]           # the same contact is not counted again
     assert poses[0, 0] == 0.0            # robot 0 stayed where it was
     wheels[0] = (-1.0, -1.0)
-    move_group(poses, trig, wheels, noise, 0, frozen, prev, now, P)   # back off
+    move_group(poses, trig, wheels, noise[0], frozen, prev, now, P, motion, moves)  # back off
     wheels[0] = (1.0, 1.0)
-    assert move_group(poses, trig, wheels, noise, 1, frozen, prev, now, P) == 0  # gap 0.3 cm
-    assert move_group(poses, trig, wheels, noise, 2, frozen, prev, now, P) == 1  # new contact
+    assert move_group(poses, trig, wheels, noise[1], frozen, prev, now, P, motion, moves) == 0  # 0.3 cm
+    assert move_group(poses, trig, wheels, noise[2], frozen, prev, now, P, motion, moves) == 1
 
 
 def test_robot_beyond_the_120_cm_arena_limit_freezes():
@@ -376,6 +378,45 @@ def test_ctrnn_follows_equations_1_to_3_for_one_step():
     assert controller.act(raw) == pytest.approx(tuple(2 * motor - 1), abs=1e-12)
     controller.reset()
     assert controller.act(raw) == pytest.approx(tuple(2 * motor - 1), abs=1e-12)
+
+
+def test_heading_cos_sin_is_within_two_ulp_and_compiles_to_the_same_bits():
+    from decimal import Decimal, localcontext
+
+    from numba import njit
+
+    from taskalloc_ros.core.trig import PI_DIGITS, cos_sin
+
+    xs = np.concatenate([np.random.default_rng(6).uniform(-10.0, 10.0, 1500),
+                         np.random.default_rng(7).uniform(-1e5, 1e5, 500),
+                         [0.0, 1e-300, math.pi / 4, math.pi / 2, -math.pi, 3 * math.pi]])
+
+    def exact(x):   # Taylor series in 80-digit decimals after reducing by 2 pi
+        with localcontext() as ctx:
+            ctx.prec = 80
+            two_pi = 2 * Decimal(PI_DIGITS)
+            r = Decimal(x) - two_pi * int(Decimal(x) / two_pi)
+            term, cos_sum, sin_sum, n = Decimal(1), Decimal(0), Decimal(0), 0
+            while n < 200:
+                cos_sum += term if n % 4 == 0 else (-term if n % 4 == 2 else 0)
+                sin_sum += term if n % 4 == 1 else (-term if n % 4 == 3 else 0)
+                n += 1
+                term = term * r / n
+            return float(cos_sum), float(sin_sum)
+
+    ours = np.array([cos_sin(float(x)) for x in xs])
+    truth = np.array([exact(float(x)) for x in xs])
+    ulps = np.abs(ours - truth) / np.spacing(np.abs(truth))
+    assert ulps.max() <= 2.0
+
+    @njit
+    def compiled(values, out):
+        for i in range(values.shape[0]):
+            out[i, 0], out[i, 1] = cos_sin(values[i])
+
+    out = np.empty((xs.size, 2))
+    compiled(xs, out)
+    assert np.array_equal(out, ours)
 
 
 def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same_bits():

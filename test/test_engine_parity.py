@@ -18,6 +18,7 @@ from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.model import Model
 from taskalloc_ros.core.params import N_RAW, TASK_F, TASK_P
 from taskalloc_ros.core.randomness import draw_trial, trial_rng
+from taskalloc_ros.core.robot import MOTION_ROWS, MOVE_ROWS
 from taskalloc_ros.core.trial import Trial
 
 BASE = load_config()
@@ -181,6 +182,7 @@ def _engine_step_state(trial, controllers):
         phys=np.concatenate([c.phys for c in controllers], axis=1),
         state=np.concatenate([c.state for c in controllers], axis=1),
         raw=np.zeros((trial.robots, N_RAW)), scratch=np.zeros((N_SCRATCH, trial.robots)),
+        motion=np.zeros((MOTION_ROWS, trial.robots)), moves=np.zeros((MOVE_ROWS, trial.robots)),
         wheels=np.zeros((trial.robots, 2)), poses=copy(trial.poses), trig=copy(trial.trig),
         frozen=copy(trial.frozen), blocked_prev=copy(trial.blocked_prev),
         blocked_now=copy(trial.blocked_now), s1=copy(trial.s1), s3=copy(trial.s3),
@@ -215,7 +217,8 @@ def test_compiled_step_equals_the_core_trial_step_from_the_same_state(cfg, genot
                             engine["blocked_prev"], engine["blocked_now"], engine["s1"],
                             engine["s3"], engine["phase2_in_nest"], engine["visit_run"],
                             engine["visited"], p, model.ir_axes, model.ir_table,
-                            model.ir_table_meta, model.neuron_table, model.neuron_counts)
+                            model.ir_table_meta, model.neuron_table, model.neuron_counts,
+                            engine["motion"], engine["moves"])
         assert new == trial.collisions - collisions_before, f"step {k}: collisions"
         seen_collision |= new > 0
         assert np.array_equal(engine["raw"], raw), f"step {k}: sensors"

@@ -2,9 +2,11 @@
 
 A function marked `@jitable` or `@jitable_arrays` is a plain Python function when the
 reference core calls it, and is compiled wherever the batch engine's compiled loop calls it.
-`@jitable_arrays` marks functions that take arrays: numba inlines them at its IR level, so
-that passing arrays costs no reference counting in the engine's inner loop. Small scalar
-functions (`@jitable`) are left to LLVM, which inlines them on its own.
+`@jitable_arrays` marks functions that take arrays, and scalar functions that must disappear
+into a loop for it to be vectorised (a robot's drive, cos/sin): numba inlines them at its IR
+level, so that passing arrays costs no reference counting in the engine's inner loop and LLVM
+sees whole loop bodies. Small scalar functions (`@jitable`) are left to LLVM, which inlines
+them on its own.
 """
 
 from numba.extending import register_jitable

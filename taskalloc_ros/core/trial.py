@@ -22,7 +22,8 @@ from .fitness import score_trial as _score
 from .model import Model
 from .params import ENV_A, ENV_B, N_RAW, TASK_LETTERS
 from .randomness import TrialDraws
-from .robot import freeze_outside_arena, heading_trig, move_group
+from .robot import (MOTION_ROWS, MOVE_ROWS, candidate_moves, freeze_outside_arena, heading_trig,
+                    motion_inputs, settle_moves)
 from .sensors import read_sensors
 
 ENVIRONMENTS = {"A": ENV_A, "B": ENV_B}
@@ -67,15 +68,28 @@ def count_nest_and_site(poses, frozen, phase, nest_radius, light_x, light_y, p,
 
 
 @jitable_arrays
-def world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now, phase,
-               nest_radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run, visited):
-    """Move, collide, freeze and count for step k; return the new collisions."""
-    collisions = move_group(poses, trig, wheels, motor_noise, k, frozen, blocked_prev,
-                            blocked_now, p)
+def settle_step(poses, trig, moves, frozen, blocked_prev, blocked_now, phase, nest_radius,
+                light_x, light_y, p, s1, s3, phase2_in_nest, visit_run, visited):
+    """Take the candidate moves, collide, freeze and count; return the new collisions."""
+    collisions = settle_moves(poses, trig, moves, frozen, blocked_prev, blocked_now, p)
     freeze_outside_arena(poses, frozen, 0.5 * light_x, 0.5 * light_y, p)
     count_nest_and_site(poses, frozen, phase, nest_radius, light_x, light_y, p,
                         s1, s3, phase2_in_nest, visit_run, visited)
     return collisions
+
+
+@jitable_arrays
+def world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now, phase,
+               nest_radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run, visited,
+               motion, moves):
+    """Move (step k's motor noise), collide, freeze and count; return the new collisions.
+
+    motion and moves are scratch space (see core.robot).
+    """
+    motion_inputs(poses, trig, wheels, motor_noise[k], motion)
+    candidate_moves(motion, p, moves)
+    return settle_step(poses, trig, moves, frozen, blocked_prev, blocked_now, phase, nest_radius,
+                       light_x, light_y, p, s1, s3, phase2_in_nest, visit_run, visited)
 
 
 @jitable_arrays
@@ -148,6 +162,8 @@ class Trial:
         self.phase2_in_nest = np.zeros(robots, dtype=np.int64)
         self.visit_run = np.zeros(robots, dtype=np.int64)
         self.visited = np.zeros(robots, dtype=np.bool_)
+        self.motion = np.zeros((MOTION_ROWS, robots))  # scratch of a step's motion
+        self.moves = np.zeros((MOVE_ROWS, robots))
         self.collisions = 0
         self.step = 0
         self.early_end = False
@@ -190,7 +206,7 @@ class Trial:
             self.poses, self.trig, wheels, self.draws.motor_noise, self.step, self.frozen,
             self.blocked_prev, self.blocked_now, self.phase, self.draws.nest_radius,
             self.draws.light_x, self.draws.light_y, p, self.s1, self.s3,
-            self.phase2_in_nest, self.visit_run, self.visited)
+            self.phase2_in_nest, self.visit_run, self.visited, self.motion, self.moves)
         self.step += 1
         self.early_end = (bool(self._ends_early(self.frozen, self.collisions, p))
                           and self.step < p.steps)

@@ -22,12 +22,11 @@ from numba import njit, prange
 
 from ..core.ctrnn import N_DECODED, N_SCRATCH, N_STATE, ctrnn_reset, ctrnn_step
 from ..core.fitness import score_trial
-from ..core.jit import jitable_arrays
 from ..core.params import (N_RAW, OUT_COLLISIONS, OUT_EARLY_END, OUT_FROZEN, OUT_M_EV, OUT_P,
                            OUT_S1, OUT_S3, OUT_STEPS_RUN, OUT_TASK, OUT_U)
-from ..core.robot import heading_trig
+from ..core.robot import MOTION_ROWS, MOVE_ROWS, candidate_moves, heading_trig, motion_inputs
 from ..core.sensors import read_sensors
-from ..core.trial import ends_early, phase_of_step, world_step
+from ..core.trial import ends_early, phase_of_step, settle_step, world_step
 
 
 def _source_fingerprint() -> str:
@@ -61,33 +60,24 @@ JOB, TRIAL, STEP, COLLISIONS, REPOSITION, GROUP, SEQUENCE, DRAW = range(8)
 IDLE = -1
 
 
-@jitable_arrays
-def group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
-               raw, scratch, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
-               phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable, ncounts):
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def step_compiled(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
+                  raw, scratch, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
+                  phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable, ncounts,
+                  motion, moves):
     """Run step k of one group's trial (one lane per robot); return its new collisions.
 
     The same three calls as one cycle of `core.trial.run_sequence`: `Trial.read_sensors`,
     every robot's `CTRNNController.act` (here all robots' networks at once) and
-    `Trial.advance`. The slot loop below makes the same calls, the networks of all slots in one.
+    `Trial.advance`; the slot loop below makes the same calls for several groups. Compiled
+    for the step-by-step comparison with the core's Trial.
     """
     read_sensors(poses, trig, env, phase, radius, light_x, light_y, ir_noise, k, p, axes, table,
                  meta, raw)
     ctrnn_step(phys, state, raw, ntable, ncounts, scratch, wheels)
     return world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now,
                       phase, radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run,
-                      visited)
-
-
-@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
-def step_compiled(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys, state,
-                  raw, scratch, wheels, poses, trig, frozen, blocked_prev, blocked_now, s1, s3,
-                  phase2_in_nest, visit_run, visited, p, axes, table, meta, ntable, ncounts):
-    """Run `group_step` once, compiled (for step-by-step comparison with the core's Trial)."""
-    return group_step(k, phase, env, radius, light_x, light_y, ir_noise, motor_noise, phys,
-                      state, raw, scratch, wheels, poses, trig, frozen, blocked_prev,
-                      blocked_now, s1, s3, phase2_in_nest, visit_run, visited, p, axes, table,
-                      meta, ntable, ncounts)
+                      visited, motion, moves)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
@@ -100,21 +90,29 @@ def act_compiled(phys, state, raw, ntable, ncounts, scratch, wheels):
     ctrnn_step(phys, state, raw, ntable, ncounts, scratch, wheels)
 
 
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def drive_compiled(motion, p, moves):
+    """Run `candidate_moves` on every lane, compiled on its own (vectorised, as `act_compiled`)."""
+    candidate_moves(motion, p, moves)
+
+
 @njit(nogil=True, _nrt=False, inline="always")
 def start_trial(slot, start_poses, draw, v, poses, trig, frozen, visited, blocked_prev, counters,
                 book):
     """Begin trial v of a slot's t-sequence: re-place if due, clear counters (Trial.__init__)."""
+    robots = frozen.shape[1]
+    first = slot * robots
     if book[REPOSITION, slot]:
-        for r in range(poses.shape[1]):
+        for r in range(robots):
             for c in range(3):
-                poses[slot, r, c] = start_poses[draw, v, r, c]
-    heading_trig(poses[slot], trig[slot])
-    for r in range(poses.shape[1]):
+                poses[first + r, c] = start_poses[draw, v, r, c]
+    heading_trig(poses[first:first + robots], trig[first:first + robots])
+    for r in range(robots):
         frozen[slot, r] = False
         visited[slot, r] = False
         for row in range(counters.shape[0]):
             counters[row, slot, r] = 0
-        for q in range(poses.shape[1]):
+        for q in range(robots):
             blocked_prev[slot, r, q] = False
     book[TRIAL, slot] = v
     book[STEP, slot] = 0
@@ -125,7 +123,7 @@ def start_trial(slot, start_poses, draw, v, poses, trig, frozen, visited, blocke
 def load_job(slot, job, sequences, draw_of_job, networks, phys, state, start_poses, poses, trig,
              frozen, visited, blocked_prev, counters, book):
     """Put job (group x sequence) in a slot: its networks in the slot's lanes, from rest."""
-    robots = poses.shape[1]
+    robots = frozen.shape[1]
     g, s = job // sequences, job % sequences
     for row in range(phys.shape[0]):
         for r in range(robots):
@@ -143,15 +141,15 @@ def load_job(slot, job, sequences, draw_of_job, networks, phys, state, start_pos
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def run_slots_compiled(jobs, networks, envs, draw_of_job, nest_radius, light, phase2,
                        start_poses, ir_noise, motor_noise, p, axes, table, meta, ntable,
-                       ncounts, phys, state, scratch, raw, wheels, poses, trig, flags, blocked,
-                       counters, scored, book, out_float, out_int, out_robot):
+                       ncounts, phys, state, scratch, raw, wheels, poses, trig, motion, moves,
+                       flags, blocked, counters, scored, book, out_float, out_int, out_robot):
     """Run the given jobs (indices g * S + s) through the slots; write their outputs (G, S, ...).
 
     Compiled without numba's reference counting (`_nrt=False`): it allocates nothing (the
     work arrays come from `slot_workspace`), so the arrays passed to the core's step functions
     in the inner loop cost no atomic increments and decrements.
     """
-    slots, robots = poses.shape[0], poses.shape[1]
+    slots, robots = flags.shape[1], flags.shape[2]
     sequences, trials = envs.shape[0], envs.shape[1]
     frozen, visited = flags[0], flags[1]
     blocked_prev, blocked_now = blocked[0], blocked[1]
@@ -172,23 +170,32 @@ def run_slots_compiled(jobs, networks, envs, draw_of_job, nest_radius, light, ph
                 continue
             v, k = book[TRIAL, slot], book[STEP, slot]
             s, d = book[SEQUENCE, slot], book[DRAW, slot]
-            read_sensors(poses[slot], trig[slot], envs[s, v],
+            lanes = slice(slot * robots, (slot + 1) * robots)
+            read_sensors(poses[lanes], trig[lanes], envs[s, v],
                          phase_of_step(k, p.phase1_steps, phase2[d, v]), nest_radius[d, v],
                          light[d, v, 0], light[d, v, 1], ir_noise[d, v], k, p, axes, table,
-                         meta, raw[slot * robots:(slot + 1) * robots])
+                         meta, raw[lanes])
         act_compiled(phys, state, raw, ntable, ncounts, scratch, wheels)  # every robot's act
-        for slot in range(slots):                     # Trial.advance, per group
+        for slot in range(slots):                     # Trial.advance: every robot's drive,
+            if book[JOB, slot] == IDLE:
+                continue
+            v, k, d = book[TRIAL, slot], book[STEP, slot], book[DRAW, slot]
+            lanes = slice(slot * robots, (slot + 1) * robots)
+            motion_inputs(poses[lanes], trig[lanes], wheels[lanes], motor_noise[d, v, k],
+                          motion[:, lanes])
+        drive_compiled(motion, p, moves)
+        for slot in range(slots):                     # then the rest of it, per group
             if book[JOB, slot] == IDLE:
                 continue
             v, k = book[TRIAL, slot], book[STEP, slot]
             s, d = book[SEQUENCE, slot], book[DRAW, slot]
             g = book[GROUP, slot]
-            book[COLLISIONS, slot] += world_step(
-                poses[slot], trig[slot], wheels[slot * robots:(slot + 1) * robots],
-                motor_noise[d, v], k, frozen[slot], blocked_prev[slot], blocked_now[slot],
-                phase_of_step(k, p.phase1_steps, phase2[d, v]), nest_radius[d, v],
-                light[d, v, 0], light[d, v, 1], p, s1[slot], s3[slot], phase2_in_nest[slot],
-                visit_run[slot], visited[slot])
+            lanes = slice(slot * robots, (slot + 1) * robots)
+            book[COLLISIONS, slot] += settle_step(
+                poses[lanes], trig[lanes], moves[:, lanes], frozen[slot], blocked_prev[slot],
+                blocked_now[slot], phase_of_step(k, p.phase1_steps, phase2[d, v]),
+                nest_radius[d, v], light[d, v, 0], light[d, v, 1], p, s1[slot], s3[slot],
+                phase2_in_nest[slot], visit_run[slot], visited[slot])
             steps_run = k + 1
             book[STEP, slot] = steps_run
             early = ends_early(frozen[slot], book[COLLISIONS, slot], p) and steps_run < p.steps
@@ -228,16 +235,17 @@ def run_slots_compiled(jobs, networks, envs, draw_of_job, nest_radius, light, ph
 def slot_workspace(slots, robots):
     """Return the work arrays of `slots` slots of `robots` robots, for `run_slots_compiled`.
 
-    Per lane (slots x robots): decoded networks, network state and scratch (one column per
-    lane), raw channels and wheels (one row per lane); per slot: poses, heading (cos, sin),
-    the frozen/visited flags, the two blocked-pair matrices, the four step counters; the
-    scored outputs of one trial; and the slots' bookkeeping.
+    Per lane (slots x robots; slot i's robots are lanes i R .. i R + R - 1): decoded networks,
+    network state and scratch, motion inputs and candidate moves (one column per lane), raw
+    channels, wheels, poses and heading (cos, sin) (one row per lane); per slot: the
+    frozen/visited flags, the two blocked-pair matrices, the four step counters; the scored
+    outputs of one trial; and the slots' bookkeeping.
     """
     lanes = slots * robots
     return (np.zeros((N_DECODED, lanes)), np.zeros((N_STATE, lanes)),
             np.zeros((N_SCRATCH, lanes)), np.zeros((lanes, N_RAW)), np.zeros((lanes, 2)),
-            np.zeros((slots, robots, 3)), np.zeros((slots, robots, 2)),
-            np.zeros((2, slots, robots), dtype=np.bool_),
+            np.zeros((lanes, 3)), np.zeros((lanes, 2)), np.zeros((MOTION_ROWS, lanes)),
+            np.zeros((MOVE_ROWS, lanes)), np.zeros((2, slots, robots), dtype=np.bool_),
             np.zeros((2, slots, robots, robots), dtype=np.bool_),
             np.zeros((4, slots, robots), dtype=np.int64), np.zeros((3, robots), dtype=np.int64),
             np.zeros((8, slots), dtype=np.int64))
@@ -251,12 +259,14 @@ def run_jobs_compiled(networks, envs, draw_of_job, nest_radius, light, phase2, s
     n_jobs = networks.shape[0] * envs.shape[0]
     for w in prange(workers):
         jobs = np.arange(w, n_jobs, workers)
-        (phys, state, scratch, raw, wheels, poses, trig, flags, blocked, counters, scored,
-         book) = slot_workspace(max(1, min(slots, jobs.shape[0])), networks.shape[2])
+        (phys, state, scratch, raw, wheels, poses, trig, motion, moves, flags, blocked,
+         counters, scored, book) = slot_workspace(max(1, min(slots, jobs.shape[0])),
+                                                  networks.shape[2])
         run_slots_compiled(jobs, networks, envs, draw_of_job, nest_radius, light, phase2,
                            start_poses, ir_noise, motor_noise, p, axes, table, meta, ntable,
-                           ncounts, phys, state, scratch, raw, wheels, poses, trig, flags,
-                           blocked, counters, scored, book, out_float, out_int, out_robot)
+                           ncounts, phys, state, scratch, raw, wheels, poses, trig, motion,
+                           moves, flags, blocked, counters, scored, book, out_float, out_int,
+                           out_robot)
 
 
 numba.config.CACHE_DIR = _previous_cache_dir

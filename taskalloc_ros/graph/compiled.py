@@ -29,10 +29,11 @@ def _read_sensors(poses, trig, environment, phase, nest_radius, light_x, light_y
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now, phase,
-                nest_radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run, visited):
+                nest_radius, light_x, light_y, p, s1, s3, phase2_in_nest, visit_run, visited,
+                motion, moves):
     return world_step(poses, trig, wheels, motor_noise, k, frozen, blocked_prev, blocked_now,
                       phase, nest_radius, light_x, light_y, p, s1, s3, phase2_in_nest,
-                      visit_run, visited)
+                      visit_run, visited, motion, moves)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
