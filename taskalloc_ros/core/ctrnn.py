@@ -63,7 +63,7 @@ def check_genotype(genes, name: str = "genotype") -> np.ndarray:
 
 
 def decode_genotype(genes, cfg: Config) -> np.ndarray:
-    """Return the network parameters (weights, tau, biases, gain, dT / tau) of a genotype."""
+    """Return a genotype's network parameters (weights, tau, biases, gain, dT / tau, input rates)."""
     g = check_genotype(genes)
     ctrnn = cfg["ctrnn"]
     w_lo, w_hi = ctrnn["weight_range"]

@@ -4,8 +4,9 @@ It runs the reference core's own per-step functions (sensors, CTRNN, kinematics,
 counters, scoring: all `register_jitable`), compiled. Each thread takes its share of the
 (group, t-sequence) jobs and runs several of them side by side, in *slots*: every cycle it
 reads the sensors of each slot's group, steps the networks of all slots' robots in one call
-(one lane per robot, so the loops over robots are long enough for vector instructions), then
-moves each slot's group. A slot whose t-sequence is over takes the thread's next job. Per
+and drives all of them in another (one lane per robot, so the loops over robots are long
+enough for vector instructions), then settles each slot's group (collisions in index order,
+freezing, counters). A slot whose t-sequence is over takes the thread's next job. Per
 slot, this is the loop of `core.trial.run_sequence` line for line; the parity tests hold
 the two equal.
 """
