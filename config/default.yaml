@@ -73,8 +73,8 @@ robot:
     max: 1.0
   collision_rule:
     default: undo_move
-    description: "[open point 5] A move that would make two bodies overlap is undone; one collision per new contact of a pair."
-    choices: [undo_move]
+    description: "[open point 5] A move that would make two bodies overlap is undone: whole (undo_move) or its translation only, the robot still turns on the spot (undo_translation); one collision per new contact of a pair."
+    choices: [undo_move, undo_translation]
 
 sensors:
   ir_angles_deg:
@@ -85,6 +85,10 @@ sensors:
     default: 5.0
     description: "[open point 3] Gap between bodies at which an IR reading falls to zero."
     min: 0.1
+  ir_falloff:
+    default: quadratic
+    description: "[open point 3] How an IR reading falls with the gap d between bodies: (1 - d/ir_range)^2 (quadratic) or (1 - d/ir_range) (linear, stronger at mid range)."
+    choices: [quadratic, linear]
   ir_aperture_deg:
     default: 60.0
     description: "[open point 3] Half-angle of an IR sensor's cone; an obstacle outside it is not seen."
@@ -187,9 +191,13 @@ trial:
     min: 1
   start_heading_half_range_deg:
     default: 36.0
-    description: "[open point 8] Start heading within +/- this angle of the direction to the nest (green) light."
+    description: "[open point 8] Start heading within +/- this angle of the direction to the light named by start_heading_towards."
     min: 0.0
     max: 180.0
+  start_heading_towards:
+    default: nest_light
+    description: "[open point 8] The light a robot's start heading points at (within +/- start_heading_half_range_deg): the nest (green) light, lit in Phase 1, or the foraging (red) light, as Fig. 1's caption calls it."
+    choices: [nest_light, foraging_light]
   start_radius_fraction:
     default: [0.2, 0.8]
     description: "[open point] Start positions are drawn at these fractions of the nest radius from its centre."
@@ -202,8 +210,8 @@ trial:
     choices: [majority_with_minority, majority_only]
   frozen_robot_scores:
     default: nothing
-    description: "[open point] A robot frozen at any time in a trial does no task and counts no nest steps in that trial."
-    choices: [nothing]
+    description: "[open point 12] nothing = a robot frozen at any time in a trial does no task and counts no nest steps in that trial; until_frozen = it stops contributing when it freezes (its nest steps so far and a Phase-2 task completed before freezing stand)."
+    choices: [nothing, until_frozen]
   robots:
     default: 5
     description: Robots per group R.
@@ -260,6 +268,10 @@ evolution:
     default: fitness_proportional
     description: "[open point 11] Selection among the best `truncation`: proportional to fitness or to linear rank."
     choices: [fitness_proportional, rank_proportional]
+  multi_parent_scores:
+    default: keep
+    description: "[open point] evo-aclonal-multi: parents keep the scores they were told (keep, NSGA-II as published) or are re-evaluated with the offspring every generation on the same trial seeds (reevaluate: twice the evaluations)."
+    choices: [keep, reevaluate]
   crossover_probability:
     default: 0.3
     description: Probability that a new genotype comes from one-point crossover of two parents.

@@ -11,9 +11,13 @@ M_OPTIMUM = 7.0
 
 
 @jitable
-def task_done(frozen, visited, phase2_in_nest, phase2_steps):
-    """Return the robot's Phase-2 task: F (visited the site), P (in the nest all Phase 2) or none."""
-    if frozen:
+def task_done(frozen, visited, phase2_in_nest, phase2_steps, keep_earned=0):
+    """Return the robot's Phase-2 task: F (visited the site), P (in the nest all Phase 2) or none.
+
+    A frozen robot does no task, unless keep_earned (frozen_robot_scores: until_frozen), when a
+    task it completed before freezing stands.
+    """
+    if frozen and not keep_earned:
         return TASK_NONE
     if visited:
         return TASK_F
@@ -60,22 +64,25 @@ def score_trial(frozen, visited, phase2_in_nest, phase2_steps, s1, s3, collision
                 environment, p, tasks_out, s1_out, s3_out):
     """Score a finished trial: write tasks and effective nest steps, return (M_ev, U, P).
 
-    A robot frozen at any time in the trial scores nothing: no task and no nest steps.
+    trial.frozen_robot_scores: with `nothing`, a robot frozen at any time in the trial scores
+    nothing (no task, no nest steps); with `until_frozen` (p.frozen_keep_earned), it stops
+    contributing when it freezes: its nest steps so far and a task completed before stand.
     """
+    keep = p.frozen_keep_earned
     robots = frozen.shape[0]
     n_f = 0
     n_p = 0
     sum_s1 = 0
     sum_s3 = 0
     for r in range(robots):
-        task = task_done(frozen[r], visited[r], phase2_in_nest[r], phase2_steps)
+        task = task_done(frozen[r], visited[r], phase2_in_nest[r], phase2_steps, keep)
         tasks_out[r] = task
         if task == TASK_F:
             n_f += 1
         elif task == TASK_P:
             n_p += 1
-        s1_out[r] = 0 if frozen[r] else s1[r]
-        s3_out[r] = 0 if frozen[r] else s3[r]
+        s1_out[r] = 0 if frozen[r] and not keep else s1[r]
+        s3_out[r] = 0 if frozen[r] and not keep else s3[r]
         sum_s1 += s1_out[r]
         sum_s3 += s3_out[r]
     u = allocation_score(n_f, n_p, robots, environment, p.minority_required)

@@ -46,6 +46,7 @@ class WorldParams(NamedTuple):
     ir_range: float
     ir_cos_aperture: float
     ir_noise: float
+    ir_linear: int
     use_ir_table: int
     camera_tan_half: float
     camera_tan_sector: float
@@ -62,6 +63,8 @@ class WorldParams(NamedTuple):
     penalty_per_collision: float
     penalty_floor: float
     minority_required: int
+    frozen_keep_earned: int
+    collision_keeps_turn: int
     ctrnn_dt: float
 
 
@@ -77,6 +80,7 @@ def world_params(cfg: Config) -> WorldParams:
         ir_range=float(sensors["ir_range_cm"]),
         ir_cos_aperture=math.cos(math.radians(sensors["ir_aperture_deg"])),
         ir_noise=float(sensors["ir_noise"]),
+        ir_linear=int(sensors["ir_falloff"] == "linear"),
         use_ir_table=int(bool(sensors["ir_table_file"])),
         camera_tan_half=math.tan(math.radians(sensors["camera_field_deg"]) / 2.0),
         camera_tan_sector=math.tan(math.radians(sensors["camera_field_deg"]) / 6.0),
@@ -93,6 +97,8 @@ def world_params(cfg: Config) -> WorldParams:
         penalty_per_collision=float(trial["collision_penalty_per_collision"]),
         penalty_floor=float(trial["collision_penalty_floor"]),
         minority_required=int(trial["allocation_rule"] == "majority_with_minority"),
+        frozen_keep_earned=int(trial["frozen_robot_scores"] == "until_frozen"),
+        collision_keeps_turn=int(robot["collision_rule"] == "undo_translation"),
         ctrnn_dt=float(cfg["ctrnn"]["dt"]),
     )
 

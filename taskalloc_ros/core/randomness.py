@@ -48,8 +48,12 @@ class TrialDraws:
         return self.start_poses.shape[0]
 
 
-def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radius: float) -> np.ndarray:
-    """Place robots in distinct random sectors of the nest, heading within ±h of the nest light.
+def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radius: float,
+                   light: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """Place robots in distinct random sectors of the nest, heading within ±h of a light.
+
+    The light is the nest light (the centre) or, with `trial.start_heading_towards:
+    foraging_light`, the red light at `light`.
 
     A robot whose spot would overlap an earlier robot's body is redrawn in its sector; if that
     fails 200 times the whole placement is drawn again with a new order of sectors (this only
@@ -61,6 +65,7 @@ def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radi
     width = 2.0 * math.pi / sectors
     low, high = trial["start_radius_fraction"]
     half = math.radians(trial["start_heading_half_range_deg"])
+    target = light if trial["start_heading_towards"] == "foraging_light" else (0.0, 0.0)
     for _placement in range(100):
         order = rng.permutation(sectors)[:robots]
         poses = np.zeros((robots, 3))
@@ -74,8 +79,8 @@ def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radi
                     break
             else:
                 break  # this robot found no room: draw the whole placement again
-            towards_nest_light = math.atan2(-y, -x)
-            poses[r] = (x, y, towards_nest_light + rng.uniform(-half, half))
+            towards_light = math.atan2(target[1] - y, target[0] - x)
+            poses[r] = (x, y, towards_light + rng.uniform(-half, half))
         else:
             return poses
     raise ValueError(f"cannot place {robots} robots without overlap in a nest of radius {nest_radius:.1f} cm")
@@ -92,15 +97,15 @@ def draw_trial(rng: np.random.Generator, cfg: Config, robots: int) -> TrialDraws
         bearing = 0.0
     low, high = trial["phase2_steps_range"]
     phase2 = int(env_rng.integers(low, high + 1))
-    poses = draw_placement(place_rng, cfg, robots, nest_radius)
+    light_x, light_y = distance * math.cos(bearing), distance * math.sin(bearing)
+    poses = draw_placement(place_rng, cfg, robots, nest_radius, (light_x, light_y))
     steps = int(trial["steps"])
     ir = cfg["sensors"]["ir_noise"]
     motor = cfg["robot"]["motor_noise"]
     ir_noise = noise_rng.uniform(-ir, ir, size=(steps, robots, 8)) if ir > 0 else np.zeros((steps, robots, 8))
     motor_noise = (noise_rng.uniform(-motor, motor, size=(steps, robots, 2))
                    if motor > 0 else np.zeros((steps, robots, 2)))
-    return TrialDraws(nest_radius, distance * math.cos(bearing), distance * math.sin(bearing),
-                      phase2, poses, ir_noise, motor_noise)
+    return TrialDraws(nest_radius, light_x, light_y, phase2, poses, ir_noise, motor_noise)
 
 
 def sequence_draws(cfg: Config, robots: int, run_seed: int, stream: int, generation: int,

@@ -1,7 +1,8 @@
 """The e-puck body: differential-drive kinematics, motor noise, collisions, freezing (Section 4).
 
 Collisions (open point 5): robots move one after another in index order; a move that would
-bring a body within two radii of another is undone. A collision is counted once per new contact
+bring a body within two radii of another is undone (whole, or its translation only: the
+robot turns on the spot, `robot.collision_rule`). A collision is counted once per new contact
 of a pair: a pair blocked in this step that was not blocked in the previous step.
 
 A robot's move depends only on its own pose, wheels and noise, so every robot's candidate pose
@@ -88,6 +89,8 @@ def candidate_moves(motion, p, moves):
 def settle_moves(poses, trig, moves, frozen, blocked_prev, blocked_now, p):
     """Take the candidate moves in index order, undoing those that would touch another body.
 
+    robot.collision_rule: `undo_move` undoes the whole move; `undo_translation`
+    (p.collision_keeps_turn) undoes the translation only, so the robot still turns on the spot.
     Frozen robots stay; return the new collisions.
     """
     robots = poses.shape[0]
@@ -111,6 +114,7 @@ def settle_moves(poses, trig, moves, frozen, blocked_prev, blocked_now, p):
         if not hit:
             poses[r, 0] = moves[0, r]
             poses[r, 1] = moves[1, r]
+        if not hit or p.collision_keeps_turn:
             poses[r, 2] = moves[2, r]
             trig[r, 0] = moves[3, r]
             trig[r, 1] = moves[4, r]

@@ -17,8 +17,11 @@ evo-aclonal-multi (NSGA-II) and its generations: generation 0 asks for the rando
 population P0; telling its scores ranks it (fronts, crowding) and breeds the offspring Q0 by
 binary tournaments. Generation g >= 1 asks for Q(g-1) only; telling their scores runs the elitist
 survival over P(g-1) + Q(g-1), whose survivors are generation g's population P(g), then breeds
-Q(g) from P(g). Parents keep the scores they were told (they are not re-evaluated), so each
-generation evaluates the same number of groups as the other conditions.
+Q(g) from P(g). With `evolution.multi_parent_scores: keep` parents keep the scores they were
+told (they are not re-evaluated), so each generation evaluates as many groups as the population;
+with `reevaluate`, generation g >= 1 asks for P(g-1) + Q(g-1) (twice the groups), all meeting
+the same trial seeds, and survival uses those fresh scores, so a group that scored high by luck
+does not stay on the front.
 """
 
 from __future__ import annotations
@@ -137,10 +140,14 @@ class Algorithm:
 
     def tell(self, M_bar: Any, L_bar: Any) -> ToldGeneration:
         """Take the scores of the asked groups, return the told generation, breed the next."""
-        M_bar, L_bar = _check_scores(M_bar, L_bar, self.n_groups)
+        M_bar, L_bar = _check_scores(M_bar, L_bar, self._pending().shape[0])
         told = self._tell(M_bar, L_bar)
         self.generation += 1
         return told
+
+    def evaluations(self) -> int:
+        """Return how many group evaluations the generations told so far took."""
+        return self.generation * self.n_groups
 
     # --- state ---------------------------------------------------------------------------
     def save_state(self) -> dict:
@@ -313,6 +320,7 @@ class EvoAclonalMulti(Algorithm):
 
     def __init__(self, cfg: Mapping):
         super().__init__(cfg)
+        self.reevaluate_parents = cfg["evolution"]["multi_parent_scores"] == "reevaluate"
         shape = (self.n_groups, self.robots, self.genes)
         self.offspring = op.random_genotypes(self.rng, shape)
         self.parents = np.empty((0, self.robots, self.genes))
@@ -325,11 +333,22 @@ class EvoAclonalMulti(Algorithm):
             raise ConfigError("evolution.groups_multi must be at least 2 (binary tournaments)")
 
     def _pending(self) -> np.ndarray:
+        if self.reevaluate_parents:
+            return np.concatenate([self.parents, self.offspring])
         return self.offspring
+
+    def evaluations(self) -> int:
+        if not self.reevaluate_parents or self.generation == 0:
+            return self.generation * self.n_groups
+        return (2 * self.generation - 1) * self.n_groups
 
     def _tell(self, M_bar, L_bar) -> ToldGeneration:
         pool = np.concatenate([self.parents, self.offspring])
-        objectives = np.concatenate([self.parent_objectives, np.column_stack([M_bar, L_bar])])
+        told = np.column_stack([M_bar, L_bar])
+        if self.reevaluate_parents:
+            objectives = told   # parents and offspring, all scored on this generation's seeds
+        else:
+            objectives = np.concatenate([self.parent_objectives, told])
         survivors, rank, crowding = op.nsga2_survival(objectives, self.n_groups, self.rng)
         self.parents = pool[survivors]
         self.parent_objectives = objectives[survivors]

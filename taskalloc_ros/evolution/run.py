@@ -579,7 +579,7 @@ def run_generations(plan: RunPlan, recorder: Recorder, first: int, progress: boo
                 told = algorithm.tell(M_bar, L_bar)
                 recorder.append(
                     told,
-                    evaluations=algorithm.generation * algorithm.n_groups,
+                    evaluations=algorithm.evaluations(),
                     archived=generation >= plan.first_archived,
                 )
                 if algorithm.generation % every == 0 or algorithm.generation == plan.generations:

@@ -1,0 +1,162 @@
+"""The two readings offered for each silent choice of the evolvability issue, with hand values.
+
+Each test builds the config with the reading it checks named explicitly, so a change of default
+does not change what it checks.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from taskalloc_ros.core.config import ConfigError, load_config
+from taskalloc_ros.core.fitness import score_trial
+from taskalloc_ros.core.model import Model
+from taskalloc_ros.core.params import ENV_A, TASK_F, TASK_NONE, TASK_P, world_params
+from taskalloc_ros.core.randomness import draw_placement
+from taskalloc_ros.core.robot import MOTION_ROWS, MOVE_ROWS, move_group
+from taskalloc_ros.core.sensors import ir_distance_factor
+from taskalloc_ros.evolution.algorithms import make_algorithm
+
+R = 5
+
+
+def params(**sections):
+    return world_params(load_config(overrides=sections))
+
+
+def score(p, frozen, visited, in_nest2, phase2, s1, s3):
+    tasks, e1, e3 = (np.zeros(R, dtype=np.int64) for _ in range(3))
+    m, u, _ = score_trial(np.array(frozen), np.array(visited), np.array(in_nest2), phase2,
+                          np.array(s1), np.array(s3), 0, ENV_A, p, tasks, e1, e3)
+    return m, u, tasks, e1, e3
+
+
+# --- trial.frozen_robot_scores ----------------------------------------------------------------
+
+# Env A, Phase 2 of 500 steps (T3 = 280): robots 0-2 visited the site, robots 3-4 patrolled.
+# Robot 0 froze in Phase 3 after 40 steps in the nest (it had its 120 Phase-1 steps).
+FROZEN_TRIAL = dict(frozen=[True, False, False, False, False],
+                    visited=[True, True, True, False, False],
+                    in_nest2=[0, 0, 0, 500, 500], phase2=500,
+                    s1=[120] * R, s3=[40, 280, 280, 280, 280])
+
+
+def test_nothing_reading_takes_a_frozen_robots_task_and_nest_steps_away():
+    p = params(trial={"frozen_robot_scores": "nothing"})
+    m, u, tasks, e1, e3 = score(p, **FROZEN_TRIAL)
+    # 2 foragers, 2 patrollers: not a majority on F, U = 2 * 2 / 5
+    assert tasks.tolist() == [TASK_NONE, TASK_F, TASK_F, TASK_P, TASK_P]
+    assert (e1[0], e3[0]) == (0, 0) and u == pytest.approx(0.8)
+    assert m == pytest.approx(2 * (4 * 120 / 600) * (4 * 280 / 1400) + 0.8)
+
+
+def test_until_frozen_reading_keeps_what_the_robot_earned_before_freezing():
+    p = params(trial={"frozen_robot_scores": "until_frozen"})
+    m, u, tasks, e1, e3 = score(p, **FROZEN_TRIAL)
+    # its visit stands: 3 F + 2 P is a correct allocation in Env A
+    assert tasks.tolist() == [TASK_F, TASK_F, TASK_F, TASK_P, TASK_P]
+    assert (e1[0], e3[0]) == (120, 40) and u == 5.0
+    assert m == pytest.approx(2 * 1.0 * ((40 + 4 * 280) / 1400) + 5.0)
+
+
+# --- robot.collision_rule ---------------------------------------------------------------------
+
+
+def blocked_turn(rule):
+    """Robot 0 drives forward-left into robot 1 standing 7.2 cm ahead; return robot 0's pose."""
+    cfg = load_config(overrides={"robot": {"collision_rule": rule, "motor_noise": 0.0}})
+    p = world_params(cfg)
+    poses = np.array([[0.0, 0.0, 0.0], [7.2, 0.0, 0.0]])
+    trig = np.array([[1.0, 0.0], [1.0, 0.0]])
+    wheels = np.array([[0.5, 1.0], [0.0, 0.0]])
+    hits = move_group(poses, trig, wheels, np.zeros((2, 2)), np.zeros(2, dtype=np.bool_),
+                      np.zeros((2, 2), dtype=np.bool_), np.zeros((2, 2), dtype=np.bool_), p,
+                      np.zeros((MOTION_ROWS, 2)), np.zeros((MOVE_ROWS, 2)))
+    return poses[0], trig[0], hits
+
+
+def test_undo_move_keeps_a_blocked_robot_exactly_where_and_how_it_was():
+    pose, trig, hits = blocked_turn("undo_move")
+    assert hits == 1 and pose.tolist() == [0.0, 0.0, 0.0] and trig.tolist() == [1.0, 0.0]
+
+
+def test_undo_translation_lets_a_blocked_robot_turn_on_the_spot():
+    pose, trig, hits = blocked_turn("undo_translation")
+    # (v_r - v_l) / wheelbase * dt = (8 - 4) / 5.3 * 0.1 rad
+    turn = 0.4 / 5.3
+    assert hits == 1 and pose[:2].tolist() == [0.0, 0.0]
+    assert pose[2] == pytest.approx(turn) and trig == pytest.approx([math.cos(turn), math.sin(turn)])
+
+
+# --- trial.start_heading_towards ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("towards", ["nest_light", "foraging_light"])
+def test_start_heading_points_at_the_named_light_within_36_degrees(towards):
+    cfg = load_config(overrides={"trial": {"start_heading_towards": towards}})
+    light = (-60.0, 90.0)
+    rng = np.random.default_rng(3)
+    worst = 0.0
+    for _ in range(40):
+        poses = draw_placement(rng, cfg, R, 25.0, light)
+        for x, y, heading in poses:
+            tx, ty = light if towards == "foraging_light" else (0.0, 0.0)
+            off = (heading - math.atan2(ty - y, tx - x) + math.pi) % (2 * math.pi) - math.pi
+            worst = max(worst, abs(off))
+    assert worst <= math.radians(36.0) + 1e-12
+    assert worst > math.radians(30.0)   # the whole +/- 36 degree range is used
+
+
+# --- sensors.ir_falloff -----------------------------------------------------------------------
+
+
+def test_ir_falloff_quadratic_and_linear_at_half_range():
+    for falloff, closeness in (("quadratic", 0.25), ("linear", 0.5)):
+        p = params(sensors={"ir_falloff": falloff, "ir_range_cm": 5.0, "ir_aperture_deg": 60.0})
+        assert ir_distance_factor(2.5, p) * (1.0 - 0.5) == pytest.approx(closeness)
+        assert ir_distance_factor(5.0, p) == 0.0
+
+
+def test_an_unknown_reading_is_a_config_error_naming_the_key():
+    with pytest.raises(ConfigError, match="frozen_robot_scores"):
+        load_config(overrides={"trial": {"frozen_robot_scores": "sometimes"}})
+
+
+# --- evolution.multi_parent_scores --------------------------------------------------------------
+
+
+def multi(parent_scores):
+    return make_algorithm(load_config(overrides={"evolution": {
+        "condition": "multi", "seed": 5, "multi_parent_scores": parent_scores}}))
+
+
+def test_keep_asks_only_the_offspring_and_parents_keep_their_lucky_scores():
+    algorithm = multi("keep")
+    algorithm.ask()
+    algorithm.tell(np.full(60, 6.0), np.full(60, 1.0))       # P0 scored high by luck
+    assert algorithm.ask().shape == (60, 5, 103)
+    told = algorithm.tell(np.full(60, 5.0), np.full(60, 1.0))
+    assert np.all(told.M_bar == 6.0) and algorithm.evaluations() == 120
+
+
+def test_reevaluate_asks_parents_and_offspring_and_uses_the_fresh_scores():
+    algorithm = multi("reevaluate")
+    p0 = algorithm.ask()
+    algorithm.tell(np.full(60, 6.0), np.full(60, 1.0))
+    pool = algorithm.ask()
+    assert pool.shape == (120, 5, 103) and np.array_equal(pool[:60], p0)
+    # re-evaluated, the parents score 3 and the offspring 5: the offspring survive
+    told = algorithm.tell(np.r_[np.full(60, 3.0), np.full(60, 5.0)], np.full(120, 1.0))
+    assert np.all(told.M_bar == 5.0)
+    assert {g.tobytes() for g in told.groups} == {g.tobytes() for g in pool[60:]}
+    assert algorithm.evaluations() == 60 + 120
+
+
+def test_model_from_config_carries_the_readings():
+    model = Model.from_config(load_config(overrides={
+        "trial": {"frozen_robot_scores": "until_frozen"},
+        "robot": {"collision_rule": "undo_translation"},
+        "sensors": {"ir_falloff": "linear"}}))
+    p = model.params
+    assert (p.frozen_keep_earned, p.collision_keeps_turn, p.ir_linear) == (1, 1, 1)
