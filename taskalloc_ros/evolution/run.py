@@ -11,11 +11,21 @@ Layout of a run folder (result files are byte-identical between two runs of the 
     summary.json           written last: the run is finished when it exists
     checkpoint.npz         algorithm state and log lengths, rewritten atomically every k gens
     timings.log            wall-clock seconds per generation (not a result file)
+    .lock                  flock'ed by the process running the folder; holds its pid and host
+
+Every name inside is relative: a folder can be moved or copied elsewhere and resumed there.
 
 While a run is going, the .npy files are raw float64 logs (`*.bin`); every log is append-only and
 the checkpoint records its length, so a resumed run truncates the logs to the checkpoint and
 re-appends exactly the bytes an uninterrupted run writes. `summary.json` is written after the
 .npy files; the raw logs are removed after it.
+
+Growing a run: `--generations N --resume` continues a run (finished or not) to N generations.
+The result is byte-identical to a run started with N: the algorithm never reads the planned
+number of generations, and the archive window of the last `archive_last_generations` only moves
+forward when N grows, so the archive of the shorter run holds every generation the window of N
+keeps; `finish` drops the older rows (and renumbers `row`). Settings that cannot change the
+result files (EXECUTION_KEYS) may differ on resume; the folder's config.yaml keeps its values.
 """
 
 from __future__ import annotations
@@ -25,6 +35,7 @@ import hashlib
 import io
 import json
 import os
+import socket
 import sys
 import time
 from dataclasses import dataclass
@@ -43,6 +54,7 @@ SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint.npz"
 TIMINGS = "timings.log"
 LOCK = ".lock"
+ARCHIVE_LOG = "archive_log.csv"  # the untrimmed archive.csv while `finish` trims a grown run
 GROUP_LOGS = ("best_groups", "best_L_groups", "archive_groups")
 TEXT_LOGS = (GENERATIONS, ARCHIVE_INDEX)
 
@@ -186,6 +198,45 @@ def config_differences(mine: Config, theirs: Config) -> list[str]:
     ]
 
 
+# Settings that decide how a run is computed, not what it computes: the result files
+# (generations.csv, the .npy files, archive.csv, summary.json but for config.yaml's digest) are
+# the same whatever their values. A key starting with one of these (or equal to it) is ignored
+# by the "different run" check; every other key counts, keys added later included.
+EXECUTION_KEYS = (
+    "engine.",                       # threads, slots: tested not to change a result
+    "graph.",                        # the graph's transport, timeouts, retries, replays, markers
+    "evolution.evaluator",           # batch or graph: the same numbers (test_graph_record.py)
+    "evolution.checkpoint_every",    # checkpoints are not result files
+    "postevaluation.",               # read by `taskalloc postevaluate`, from its own overlays too
+    "study.",                        # which runs a study holds, not what one run computes
+)
+GROUP_SIZE_KEYS = {"clonal": "evolution.groups_clonal", "single": "evolution.groups_single",
+                   "multi": "evolution.groups_multi"}
+
+
+def is_execution_key(key: str, condition: str) -> bool:
+    """Return True when `key` cannot change the result files of a run of `condition`."""
+    if any(key == name or (name.endswith(".") and key.startswith(name))
+           for name in EXECUTION_KEYS):
+        return True
+    # a run reads only its condition's population size (Algorithm.groups_key)
+    return bool(condition) and key in GROUP_SIZE_KEYS.values() \
+        and key != GROUP_SIZE_KEYS.get(condition)
+
+
+def result_differences(mine: Config, theirs: Config, *, allow: tuple[str, ...] = (),
+                       condition: str | None = None) -> list[str]:
+    """Return config_differences for the keys that change a run's results (and not in allow).
+
+    `condition` defaults to theirs; "" (a study: every condition) keeps every population size.
+    """
+    if condition is None:
+        condition = str(theirs["evolution"]["condition"])
+    return [line for line in config_differences(mine, theirs)
+            if not is_execution_key(line.split(":", 1)[0], condition)
+            and line.split(":", 1)[0] not in allow]
+
+
 # --- the folder -----------------------------------------------------------------------------
 
 
@@ -214,16 +265,52 @@ class RunFolder:
         return sorted(p.name for p in self.path.iterdir()
                       if not p.name.endswith(".tmp") and p.name != LOCK)
 
-    def lock(self):
+    def lock(self) -> "FolderLock":
         """Hold the folder's lock (released when the process ends); RunError if already held."""
         self.path.mkdir(parents=True, exist_ok=True)
         handle = open(self.path / LOCK, "a")
+        for attempt in range(3):  # `taskalloc status` probes the lock for an instant
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                return FolderLock(handle)
+            except OSError:
+                time.sleep(0.05)
+        handle.close()
+        raise RunError(f"{self.path} is being run by another process")
+
+
+class FolderLock:
+    """A held folder lock; the lock file names the holder (pid, host) until it is released."""
+
+    def __init__(self, handle):
+        self.handle = handle
+        handle.truncate(0)
+        handle.write(f"{os.getpid()} {socket.gethostname()} {time.strftime('%Y-%m-%dT%H:%M:%S')}\n")
+        handle.flush()
+
+    def close(self) -> None:
+        if self.handle.closed:
+            return
         try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            self.handle.truncate(0)
+        finally:
+            self.handle.close()
+
+
+def lock_holder(folder: Path) -> tuple[bool, str]:
+    """Return (held, what the lock file says) without disturbing a holder for long."""
+    try:
+        handle = open(Path(folder) / LOCK, "r")
+    except OSError:
+        return False, ""
+    with handle:
+        text = handle.read().strip()
+        try:
+            fcntl.flock(handle, fcntl.LOCK_SH | fcntl.LOCK_NB)
         except OSError:
-            handle.close()
-            raise RunError(f"{self.path} is being run by another process")
-        return handle
+            return True, text
+        fcntl.flock(handle, fcntl.LOCK_UN)
+        return False, text
 
 
 def check_writable(path: Path) -> None:
@@ -251,9 +338,13 @@ def folder_config(folder: RunFolder) -> Config:
         raise RunError(f"{folder.path} holds a config that this version cannot read: {error}")
 
 
-def refuse_other_run(folder: RunFolder, cfg: Config) -> None:
-    """Raise RunError when the folder's config.yaml is not this run's config."""
-    differences = config_differences(cfg, folder_config(folder))
+def refuse_other_run(folder: RunFolder, cfg: Config, recorded: Config | None = None) -> None:
+    """Raise RunError when the folder's config.yaml is another run (a key that changes results).
+
+    evolution.generations may differ (the run is grown or its plan changed: check_new_plan).
+    """
+    recorded = recorded or folder_config(folder)
+    differences = result_differences(cfg, recorded, allow=("evolution.generations",))
     if differences:
         shown = "; ".join(differences[:5]) + (" ..." if len(differences) > 5 else "")
         raise RunError(
@@ -261,8 +352,53 @@ def refuse_other_run(folder: RunFolder, cfg: Config) -> None:
         )
 
 
+def planned_generations(cfg: Config) -> int:
+    return int(cfg["evolution"]["generations"])
+
+
+def first_archived(generations: int, cfg: Config) -> int:
+    """Return the first generation a run of `generations` archives."""
+    return max(0, generations - int(cfg["evolution"]["archive_last_generations"]))
+
+
+def archived_generations(folder: RunFolder, finished: bool, length: int) -> set[int]:
+    """Return the generations archive.csv holds (up to its checkpoint length, if unfinished)."""
+    path = folder / ARCHIVE_INDEX
+    if not finished and (folder / ARCHIVE_LOG).exists():
+        path = folder / ARCHIVE_LOG
+    data = path.read_bytes()
+    if not finished:
+        data = data[:length]
+    return {int(line.split(b",", 1)[0]) for line in data.splitlines()[1:] if line}
+
+
+def check_new_plan(folder: RunFolder, cfg: Config, planned: int) -> None:
+    """Raise RunError unless the run can go on to cfg's generations as a run started with them."""
+    wanted = planned_generations(cfg)
+    finished = (folder / SUMMARY).exists()
+    _, meta = read_checkpoint(folder)
+    done = int(meta["generations_done"])
+    if done > wanted:
+        raise RunError(
+            f"{folder.path} has run {done} generations already (of {planned} planned): "
+            f"evolution.generations {wanted} would cut it back; a run can only grow")
+    needed = set(range(first_archived(wanted, cfg), done))
+    missing = sorted(needed - archived_generations(
+        folder, finished, int(meta["lengths"][ARCHIVE_INDEX])))
+    if missing:
+        raise RunError(
+            f"{folder.path} cannot go on to {wanted} generations as a run started with "
+            f"{wanted}: its archive (evolution.archive_last_generations "
+            f"{cfg['evolution']['archive_last_generations']}, planned for {planned}) lacks "
+            f"generations {missing[0]}..{missing[-1]}; plan {planned} or more generations, "
+            "or run it in a new folder")
+
+
 def folder_status(folder: RunFolder, cfg: Config, resume: bool) -> str:
-    """Return 'fresh', 'resume' or 'finished' for this run and folder, or raise RunError."""
+    """Return 'fresh', 'resume', 'grow' or 'finished' for this run and folder, or raise RunError.
+
+    'grow': the folder's run (finished or not) goes on to another number of generations.
+    """
     entries = folder.entries()
     if not entries:
         return "fresh"
@@ -271,12 +407,24 @@ def folder_status(folder: RunFolder, cfg: Config, resume: bool) -> str:
             f"{folder.path} is not empty and holds no run ({CONFIG} missing); "
             "choose another folder"
         )
-    refuse_other_run(folder, cfg)
+    recorded = folder_config(folder)
+    refuse_other_run(folder, cfg, recorded)
+    planned, wanted = planned_generations(recorded), planned_generations(cfg)
     if not resume:
-        raise RunError(f"{folder.path} already holds this run; pass --resume to continue it")
-    if SUMMARY in entries:
-        return "finished"
-    return "resume" if CHECKPOINT in entries else "fresh"
+        grow = f" (to grow it to {wanted} generations)" if wanted != planned else ""
+        raise RunError(f"{folder.path} already holds this run ({planned} generations); "
+                       f"pass --resume to continue it{grow}")
+    if planned == wanted:
+        if SUMMARY in entries:
+            return "finished"
+        return "resume" if CHECKPOINT in entries else "fresh"
+    if CHECKPOINT not in entries:
+        if SUMMARY in entries:
+            raise RunError(f"{folder.path} holds a finished run without {CHECKPOINT}: "
+                           "it cannot be grown")
+        return "fresh"
+    check_new_plan(folder, cfg, planned)
+    return "grow"
 
 
 # --- the logs -------------------------------------------------------------------------------
@@ -433,7 +581,7 @@ class RunPlan:
 
     @property
     def first_archived(self) -> int:
-        return max(0, self.generations - int(self.cfg["evolution"]["archive_last_generations"]))
+        return first_archived(self.generations, self.cfg)
 
 
 def plan_run(
@@ -450,7 +598,10 @@ def plan_run(
 def start(plan: RunPlan, recorder: Recorder) -> int:
     """Create or reopen the run's files; return the first generation still to run."""
     folder, algorithm = plan.folder, plan.algorithm
-    if plan.status == "resume":
+    if plan.status in ("resume", "grow"):
+        if plan.status == "grow":
+            grow(plan)
+        restore_archive_log(folder)
         state, meta = read_checkpoint(folder)
         algorithm.load_state(state)
         recorder.reopen(meta["lengths"], meta["archive_rows"])
@@ -460,6 +611,50 @@ def start(plan: RunPlan, recorder: Recorder) -> int:
     lengths = recorder.create()
     checkpoint(plan, recorder, lengths)
     return 0
+
+
+def grow(plan: RunPlan) -> None:
+    """Reopen a finished run, then record the new number of generations in config.yaml.
+
+    The folder's own values of the other keys stay (they equal this run's, or cannot change
+    its results), so config.yaml is the one a run started with these generations writes.
+    """
+    folder = plan.folder
+    if (folder / SUMMARY).exists():
+        reopen_finished(plan)
+    recorded = folder_config(folder).with_overrides(
+        {"evolution": {"generations": plan.generations}}, source="grown run")
+    write_atomic(folder / CONFIG, recorded.dump_yaml().encode("utf-8"))
+
+
+def reopen_finished(plan: RunPlan) -> None:
+    """Turn a finished folder back into raw logs and a checkpoint that matches its final files.
+
+    Order: raw logs, checkpoint, then summary.json goes (the folder is unfinished from then on),
+    then the .npy files; a crash at any point leaves a folder that resumes or grows again.
+    """
+    folder = plan.folder
+    state, meta = read_checkpoint(folder)
+    lengths = {name: (folder / name).stat().st_size for name in TEXT_LOGS}
+    for name in plan.group_logs:
+        groups = np.load(folder.group_file(name), allow_pickle=False)
+        data = np.ascontiguousarray(groups, dtype="<f8").tobytes()
+        write_atomic(folder.group_log(name), data)
+        lengths[f"{name}.bin"] = len(data)
+    write_checkpoint(folder, state, {**meta, "lengths": lengths,
+                                     "archive_rows": recorder_rows(folder)})
+    (folder / SUMMARY).unlink()
+    fsync_dir(folder.path)
+    for name in plan.group_logs:
+        folder.group_file(name).unlink(missing_ok=True)
+    fsync_dir(folder.path)
+
+
+def restore_archive_log(folder: RunFolder) -> None:
+    """Put back the untrimmed archive.csv of a run killed while `finish` trimmed it."""
+    if (folder / ARCHIVE_LOG).exists():
+        os.replace(folder / ARCHIVE_LOG, folder / ARCHIVE_INDEX)
+        fsync_dir(folder.path)
 
 
 def checkpoint(
@@ -481,8 +676,11 @@ def finish(plan: RunPlan, recorder: Recorder) -> dict:
     recorder.close()
     folder, algorithm = plan.folder, plan.algorithm
     shape = (algorithm.robots, algorithm.genes)
+    dropped = trim_archive(plan)
     for name in plan.group_logs:
         groups = np.fromfile(folder.group_log(name), dtype="<f8").reshape(-1, *shape)
+        if name == "archive_groups":
+            groups = groups[dropped:]
         write_atomic(folder.group_file(name), npy_bytes(groups))
     summary = make_summary(plan)
     write_atomic(folder / SUMMARY, (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode())
@@ -490,10 +688,34 @@ def finish(plan: RunPlan, recorder: Recorder) -> dict:
     return summary
 
 
+def trim_archive(plan: RunPlan) -> int:
+    """Drop the archive rows before the run's window (a grown run has some); return how many.
+
+    The untrimmed archive.csv stays linked as ARCHIVE_LOG until summary.json is written, so
+    that a run killed in between resumes from logs that match its checkpoint.
+    """
+    path = plan.folder / ARCHIVE_INDEX
+    lines = path.read_bytes().splitlines(keepends=True)
+    rows = lines[1:]
+    dropped = next((i for i, line in enumerate(rows)
+                    if int(line.split(b",", 1)[0]) >= plan.first_archived), len(rows))
+    if dropped:
+        if not (plan.folder / ARCHIVE_LOG).exists():
+            os.link(path, plan.folder / ARCHIVE_LOG)
+        kept = []
+        for line in rows[dropped:]:
+            fields = line.decode("ascii").rstrip("\n").split(",")
+            fields[-1] = str(int(fields[-1]) - dropped)      # the row in archive_groups.npy
+            kept.append(csv_line(fields))
+        write_atomic(path, lines[0] + b"".join(kept))
+    return dropped
+
+
 def remove_raw_logs(plan: RunPlan) -> None:
-    """Delete the raw .bin logs of a finished run."""
+    """Delete the raw .bin logs (and an untrimmed archive log) of a finished run."""
     for name in GROUP_LOGS:
         plan.folder.group_log(name).unlink(missing_ok=True)
+    (plan.folder / ARCHIVE_LOG).unlink(missing_ok=True)
 
 
 def make_summary(plan: RunPlan) -> dict:
@@ -629,7 +851,7 @@ def load_results(out: str | Path) -> dict[str, np.ndarray]:
     lengths = None if (folder / SUMMARY).exists() else read_checkpoint(folder)[1]["lengths"]
     results = {}
     for name in GROUP_LOGS:
-        if folder.group_file(name).exists():
+        if lengths is None and folder.group_file(name).exists():
             results[name] = np.load(folder.group_file(name))
         elif lengths and f"{name}.bin" in lengths:
             count = lengths[f"{name}.bin"] // 8

@@ -5,7 +5,9 @@
     study.csv                       one row per run, written when the study ends
 
 Runs go to a local process pool, or to a Ray cluster (`ray_address`). A study resumes: finished
-runs are skipped and interrupted ones resumed from their checkpoints. On Ray, a worker that sees
+runs are skipped and interrupted ones resumed from their checkpoints; with more
+`evolution.generations` (or more seeds or conditions) the study grows, each run as
+`taskalloc evolve --resume` grows it. On Ray, a worker that sees
 the study folder (a shared file system) writes its run folder in place; one that does not runs in
 a temporary folder (seeded with the run's partial folder, if any) and sends the files back.
 """
@@ -22,9 +24,9 @@ from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
 from taskalloc_ros.core.config import Config, ConfigError
-from taskalloc_ros.evolution.run import (SUMMARY, RunError, check_writable, config_differences,
-                                         csv_line, fsync_dir, number, plan_run, run_evolution,
-                                         sha256, write_atomic)
+from taskalloc_ros.evolution.run import (SUMMARY, RunError, RunFolder, check_writable,
+                                         csv_line, folder_status, fsync_dir, number, plan_run,
+                                         result_differences, run_evolution, sha256, write_atomic)
 from taskalloc_ros.core.config import load_config
 
 STUDY_CONFIG = "study.yaml"
@@ -69,21 +71,38 @@ def run_config(cfg: Config, run: StudyRun) -> Config:
     return cfg.with_overrides(overrides, source=f"study run {run.name}")
 
 
-def refuse_other_study(out: Path, cfg: Config) -> None:
-    """Raise RunError when `out` holds another study's config."""
+def refuse_other_study(out: Path, cfg: Config) -> Config | None:
+    """Raise RunError when `out` holds another study's config; return the recorded one.
+
+    Keys that cannot change a run's results, evolution.generations and `study.*` may differ.
+    """
     path = out / STUDY_CONFIG
     if not path.exists():
         if out.is_dir() and any(not p.name.endswith(".tmp") for p in out.iterdir()):
             raise RunError(f"{out} is not empty and holds no study ({STUDY_CONFIG} missing)")
-        return
+        return None
     try:
         theirs = load_config(path)
     except ConfigError as error:
         raise RunError(f"{out} holds a study config that this version cannot read: {error}")
-    differences = config_differences(cfg, theirs)
+    # a study's own condition and seed are overridden by each run's
+    differences = result_differences(cfg, theirs, condition="", allow=(
+        "evolution.generations", "evolution.condition", "evolution.seed"))
     if differences:
         raise RunError(f"{out} holds a different study (refusing to overwrite it): "
                        + "; ".join(differences[:5]))
+    return theirs
+
+
+def study_record(cfg: Config, recorded: Config | None) -> Config | None:
+    """Return the study.yaml to write: cfg for a new study, the recorded one with cfg's
+    generations and runs for a grown one, None when it stays as it is."""
+    if recorded is None:
+        return cfg
+    changes = {"evolution": {"generations": cfg["evolution"]["generations"]},
+               "study": dict(cfg["study"])}
+    grown = recorded.with_overrides(changes, source="grown study")
+    return None if grown.to_dict() == recorded.to_dict() else grown
 
 
 def plan_study(out: str | Path, cfg: Config, *, ray: bool = False) -> list[StudyRun]:
@@ -224,13 +243,14 @@ def run_study(out: str | Path, cfg: Config, *, workers: int | None = None,
     """Run or resume every run of the study; return (run, summary, error) per run, study order."""
     out = Path(out).resolve()
     runs = plan_study(out, cfg, ray=ray_address is not None)
+    record = study_record(cfg, refuse_other_study(out, cfg))
     out.mkdir(parents=True, exist_ok=True)
-    if not (out / STUDY_CONFIG).exists():
-        write_atomic(out / STUDY_CONFIG, cfg.dump_yaml().encode("utf-8"))
+    if record is not None:
+        write_atomic(out / STUDY_CONFIG, record.dump_yaml().encode("utf-8"))
     outcomes: dict[StudyRun, Outcome] = {}
     todo = []
     for run in runs:
-        if (run.folder / SUMMARY).exists():
+        if folder_status(RunFolder(run.folder), run_config(cfg, run), True) == "finished":
             outcomes[run] = (run, run_one(str(run.folder), run_config(cfg, run)), None)
         else:
             todo.append(run)
