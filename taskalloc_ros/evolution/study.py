@@ -6,9 +6,8 @@
 
 Runs go to a local process pool, or to a Ray cluster (`ray_address`). A study resumes: finished
 runs are skipped and interrupted ones resumed from their checkpoints; with more
-`evolution.generations` (or more seeds or conditions) the study grows, each run as
-`taskalloc evolve --resume` grows it. On Ray, a worker that sees
-the study folder (a shared file system) writes its run folder in place; one that does not runs in
+`evolution.generations` the study grows (each run as `taskalloc evolve --resume` grows it), and
+settings that cannot change results may differ. On Ray, a worker that sees the study folder (a shared file system) writes its run folder in place; one that does not runs in
 a temporary folder (seeded with the run's partial folder, if any) and sends the files back.
 """
 
@@ -24,9 +23,10 @@ from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
 from taskalloc_ros.core.config import Config, ConfigError
-from taskalloc_ros.evolution.run import (SUMMARY, RunError, RunFolder, check_writable,
-                                         csv_line, folder_status, fsync_dir, number, plan_run,
-                                         result_differences, run_evolution, sha256, write_atomic)
+from taskalloc_ros.evolution.run import (SUMMARY, RunError, check_writable, config_differences,
+                                         csv_line, fsync_dir, number, plan_run, run_evolution,
+                                         sha256, write_atomic)
+from taskalloc_ros.evolution.run import RunFolder, folder_status, result_differences
 from taskalloc_ros.core.config import load_config
 
 STUDY_CONFIG = "study.yaml"
@@ -74,7 +74,8 @@ def run_config(cfg: Config, run: StudyRun) -> Config:
 def refuse_other_study(out: Path, cfg: Config) -> Config | None:
     """Raise RunError when `out` holds another study's config; return the recorded one.
 
-    Keys that cannot change a run's results, evolution.generations and `study.*` may differ.
+    Keys that cannot change a run's results may differ, and evolution.generations (the study
+    grows); `study.*` (which runs the study holds) may not.
     """
     path = out / STUDY_CONFIG
     if not path.exists():
@@ -86,7 +87,8 @@ def refuse_other_study(out: Path, cfg: Config) -> Config | None:
     except ConfigError as error:
         raise RunError(f"{out} holds a study config that this version cannot read: {error}")
     # a study's own condition and seed are overridden by each run's
-    differences = result_differences(cfg, theirs, condition="", allow=(
+    differences = [line for line in config_differences(cfg, theirs) if line.startswith("study.")]
+    differences += result_differences(cfg, theirs, condition="", allow=(
         "evolution.generations", "evolution.condition", "evolution.seed"))
     if differences:
         raise RunError(f"{out} holds a different study (refusing to overwrite it): "
@@ -96,11 +98,10 @@ def refuse_other_study(out: Path, cfg: Config) -> Config | None:
 
 def study_record(cfg: Config, recorded: Config | None) -> Config | None:
     """Return the study.yaml to write: cfg for a new study, the recorded one with cfg's
-    generations and runs for a grown one, None when it stays as it is."""
+    generations for a grown one, None when it stays as it is."""
     if recorded is None:
         return cfg
-    changes = {"evolution": {"generations": cfg["evolution"]["generations"]},
-               "study": dict(cfg["study"])}
+    changes = {"evolution": {"generations": cfg["evolution"]["generations"]}}
     grown = recorded.with_overrides(changes, source="grown study")
     return None if grown.to_dict() == recorded.to_dict() else grown
 
