@@ -285,7 +285,8 @@ class FolderLock:
     def __init__(self, handle):
         self.handle = handle
         handle.truncate(0)
-        handle.write(f"{os.getpid()} {socket.gethostname()} {time.strftime('%Y-%m-%dT%H:%M:%S')}\n")
+        since = time.strftime("%Y-%m-%dT%H:%M:%S")
+        handle.write(f"{os.getpid()} {socket.gethostname()} {since}\n")
         handle.flush()
 
     def close(self) -> None:
@@ -701,7 +702,10 @@ def trim_archive(plan: RunPlan) -> int:
                     if int(line.split(b",", 1)[0]) >= plan.first_archived), len(rows))
     if dropped:
         if not (plan.folder / ARCHIVE_LOG).exists():
-            os.link(path, plan.folder / ARCHIVE_LOG)
+            try:
+                os.link(path, plan.folder / ARCHIVE_LOG)
+            except OSError:  # a file system without hard links
+                write_atomic(plan.folder / ARCHIVE_LOG, path.read_bytes())
         kept = []
         for line in rows[dropped:]:
             fields = line.decode("ascii").rstrip("\n").split(",")

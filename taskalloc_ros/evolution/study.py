@@ -7,8 +7,9 @@
 Runs go to a local process pool, or to a Ray cluster (`ray_address`). A study resumes: finished
 runs are skipped and interrupted ones resumed from their checkpoints; with more
 `evolution.generations` the study grows (each run as `taskalloc evolve --resume` grows it), and
-settings that cannot change results may differ. On Ray, a worker that sees the study folder (a shared file system) writes its run folder in place; one that does not runs in
-a temporary folder (seeded with the run's partial folder, if any) and sends the files back.
+settings that cannot change results may differ. On Ray, a worker that sees the study folder (a
+shared file system) writes its run folder in place; one that does not runs in a temporary folder
+(seeded with the run's partial folder, if any) and sends the files back.
 """
 
 from __future__ import annotations
