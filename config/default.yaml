@@ -146,8 +146,8 @@ ctrnn:
     description: "[open point 2] tau = 10^(a + (b-a)*gene): from 0.1 s to about 20 s."
     length: 2
   gain_range:
-    default: [1.0, 13.0]
-    description: "[open point 2] Gene in [0,1] maps linearly to the sensor gain g."
+    default: [1.0, 8.0]
+    description: "[open point 2] Gene in [0,1] maps linearly to the sensor gain g. With beta_I >= -4, a gain of 8 at most keeps the floor's three readings apart (0.02, 0.5, 0.98) where evolution drives g and beta_I (docs/evolvability); [1, 13] was the first reading."
     length: 2
 
 trial:
@@ -209,7 +209,7 @@ trial:
     description: "[open point 6] Correct allocation: every robot does one task; majority on the priority task and at least one on the other."
     choices: [majority_with_minority, majority_only]
   frozen_robot_scores:
-    default: nothing
+    default: until_frozen
     description: "[open point 12] nothing = a robot frozen at any time in a trial does no task and counts no nest steps in that trial; until_frozen = it stops contributing when it freezes (its nest steps so far and a Phase-2 task completed before freezing stand)."
     choices: [nothing, until_frozen]
   robots:
@@ -265,8 +265,8 @@ evolution:
     description: Parents are chosen among the best this many (genotypes or groups).
     min: 1
   selection:
-    default: fitness_proportional
-    description: "[open point 11] Selection among the best `truncation`: proportional to fitness or to linear rank."
+    default: rank_proportional
+    description: "[open point 11] Selection among the best `truncation`: proportional to linear rank (the paper's 'linear ranking') or to fitness."
     choices: [fitness_proportional, rank_proportional]
   multi_parent_scores:
     default: keep

@@ -20,7 +20,7 @@ evolution:
   groups_multi: 60
   elites: 1
   truncation: 60
-  selection: fitness_proportional
+  selection: rank_proportional     # "an evolutionary algorithm using linear ranking" (6.1, 6.2)
   crossover_probability: 0.3
   mutation_probability: 0.04
   mutation_sigma: 0.1

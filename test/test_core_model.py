@@ -34,11 +34,18 @@ def quiet_draws(poses, steps=900, phase2=500, nest_radius=25.0, light=(105.0, 0.
                       np.zeros((steps, robots, 8)), np.zeros((steps, robots, 2)))
 
 
-def scored(frozen, visited, in_nest2, phase2, s1, s3, collisions, env):
+P_NOTHING = Model.from_config(load_config(overrides={"trial": {"frozen_robot_scores": "nothing"}})).params
+
+
+def scored_with(p, frozen, visited, in_nest2, phase2, s1, s3, collisions, env):
     tasks, e1, e3 = (np.zeros(R, dtype=np.int64) for _ in range(3))
     m, u, pen = score_trial(np.array(frozen), np.array(visited), np.array(in_nest2), phase2,
-                            np.array(s1), np.array(s3), collisions, env, P, tasks, e1, e3)
+                            np.array(s1), np.array(s3), collisions, env, p, tasks, e1, e3)
     return m, u, pen, tasks
+
+
+def scored(frozen, visited, in_nest2, phase2, s1, s3, collisions, env):
+    return scored_with(P, frozen, visited, in_nest2, phase2, s1, s3, collisions, env)
 
 
 # --- Equations (5), (6) and the collision penalty ---------------------------------------------
@@ -82,8 +89,9 @@ def test_collision_penalty_is_1_with_no_collisions_and_0_4_with_10():
 
 
 def test_frozen_robot_scores_nothing():
+    """With frozen_robot_scores: nothing (test_model_readings.py checks until_frozen)."""
     phase2 = 500
-    m, u, pen, tasks = scored([True] + [False] * 4, [False] * R, [phase2] * R, phase2,
+    m, u, pen, tasks = scored_with(P_NOTHING, [True] + [False] * 4, [False] * R, [phase2] * R, phase2,
                               [120] * R, [280] * R, 0, ENV_B)
     assert tasks[0] == TASK_NONE and all(t == TASK_P for t in tasks[1:])
     assert m == pytest.approx((2 * (4 * 120 / 600) * (4 * 280 / 1400) + 2 * 4 / 5))
@@ -349,7 +357,8 @@ def test_robots_are_repositioned_only_after_an_early_end_or_a_freeze():
 # --- The CTRNN ---------------------------------------------------------------------------------------
 
 def test_103_genes_decode_to_weights_tau_biases_and_gain_in_their_ranges():
-    zeros, ones = decode_genotype(np.zeros(N_GENES), CFG), decode_genotype(np.ones(N_GENES), CFG)
+    cfg = load_config(overrides={"ctrnn": {"gain_range": [1.0, 13.0]}})
+    zeros, ones = decode_genotype(np.zeros(N_GENES), cfg), decode_genotype(np.ones(N_GENES), cfg)
     assert zeros[:90].tolist() == [-4.0] * 90 and ones[:90].tolist() == [4.0] * 90
     assert zeros[TAU] == pytest.approx([0.1] * 5) and ones[TAU] == pytest.approx([10 ** 1.3] * 5)
     assert (zeros[BETA_I], ones[BETA_O]) == (-4.0, 4.0)

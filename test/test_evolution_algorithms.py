@@ -90,7 +90,7 @@ def test_clonal_fitness_is_M_bar_and_parents_come_from_the_best_60():
 
 
 def test_clonal_selection_is_proportional_to_fitness_among_the_best():
-    algorithm = make_algorithm(config("clonal", **FROZEN))
+    algorithm = make_algorithm(config("clonal", selection="fitness_proportional", **FROZEN))
     groups = algorithm.ask()
     M = np.zeros(100)
     M[[3, 41]] = [3.0, 1.0]  # only two genotypes of the best 60 have fitness
@@ -142,7 +142,7 @@ def test_single_fitness_is_M_bar_plus_L_bar_and_the_elite_group_survives():
 
 
 def test_single_genotypes_come_from_members_of_roulette_chosen_groups():
-    algorithm = make_algorithm(config("single", **FROZEN))
+    algorithm = make_algorithm(config("single", selection="fitness_proportional", **FROZEN))
     groups = algorithm.ask()
     M = np.zeros(100)
     M[[5, 6]] = [1.0, 1.0]

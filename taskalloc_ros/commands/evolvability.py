@@ -21,6 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="experiment folder")
     parser.add_argument("--workers", type=int, metavar="N",
                         help="parallel runs (default: one per core); each gets cores / N threads")
+    parser.add_argument("--threads", type=int, metavar="N",
+                        help="engine threads of each run (default: cores / workers)")
     parser.add_argument("--generations", type=int, metavar="N",
                         help="generations of every run (default: the file's)")
     parser.add_argument("--seeds", type=int, nargs="+", metavar="S", help="seeds (default: the file's)")
@@ -58,7 +60,8 @@ def main(args: argparse.Namespace) -> int:
 
         whole = load_experiment(args.experiment, seeds=sorted(set(args.seeds or []) | set(
             load_experiment(args.experiment).seeds)) if args.seeds else None)
-        run_experiment(experiment, args.out, workers=args.workers, on_done=on_done, report=whole)
+        run_experiment(experiment, args.out, workers=args.workers, on_done=on_done, report=whole,
+                       threads=args.threads)
     except (ConfigError, RunError) as error:
         print(f"taskalloc evolvability: error: {error}", file=sys.stderr)
         return 2

@@ -284,7 +284,8 @@ def cached_results(runs: list[ExperimentRun]) -> dict[str, dict]:
 
 def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | None = None,
                    on_done: Callable[[ExperimentRun, dict | None, str | None], None] | None = None,
-                   report: Experiment | None = None) -> dict[str, dict]:
+                   report: Experiment | None = None, threads: int | None = None
+                   ) -> dict[str, dict]:
     """Run every missing run (resuming interrupted ones) in a process pool; return results.
 
     The table and figure cover every run of `report` (default: this experiment) measured so far,
@@ -293,7 +294,7 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     out = Path(out).resolve()
     runs = experiment_runs(experiment, out)
     workers = max(1, min(workers or os.cpu_count() or 1, len(runs)))
-    threads = max(1, (os.cpu_count() or 1) // workers)
+    threads = threads or max(1, (os.cpu_count() or 1) // workers)
     configs = {run.name: run_config(experiment, run, threads) for run in runs}
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / EXPERIMENT, Path(experiment.source).read_bytes())
@@ -315,10 +316,31 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
                     error = f"{type(failure).__name__}: {failure}"
                 if on_done is not None:
                     on_done(run, results.get(run.name), error)
+    for variant in experiment.variants:
+        write_variant_study(experiment, variant, out)
     report = report or experiment
     report_runs = experiment_runs(report, out)
     write_report(report, out, report_runs, cached_results(report_runs))
     return results
+
+
+def write_variant_study(experiment: Experiment, variant: Variant, out: Path) -> None:
+    """Write OUT/<variant>/study.yaml naming its finished runs, so that `taskalloc postevaluate`
+    and `taskalloc report` take the variant's folder as a study (Table 1, Figures 3-7)."""
+    from taskalloc_ros.evolution.run import SUMMARY
+    from taskalloc_ros.evolution.study import STUDY_CONFIG
+
+    folder = out / variant.name
+    done = [(c, s) for c in variant.conditions for s in experiment.seeds
+            if (folder / c / f"seed_{s}" / SUMMARY).is_file()]
+    if not done:
+        return
+    conditions = [c for c in variant.conditions if any(c == d for d, _ in done)]
+    seeds = sorted({s for _, s in done})
+    cfg = load_config(*experiment.base, overrides=variant.overlay).with_overrides(
+        {"evolution": {"generations": experiment.generations},
+         "study": {"conditions": conditions, "seeds": seeds}}, source=f"variant {variant.name}")
+    write_atomic(folder / STUDY_CONFIG, cfg.dump_yaml().encode())
 
 
 def table_rows(experiment: Experiment, runs: list[ExperimentRun], results: Mapping) -> list[dict]:
@@ -388,7 +410,8 @@ def plot_trajectories(experiment: Experiment, runs: list[ExperimentRun],
         ax.set_title(f"evo-{'clonal' if condition == 'clonal' else 'aclonal-' + condition}")
         ax.set_xlabel("generation")
         ax.set_ylim(1.5, 7.0)
-        ax.legend(fontsize=7, loc="lower right")
+        if labelled:
+            ax.legend(fontsize=7, loc="lower right")
     axes[0][0].set_ylabel(f"best group's M_bar (running median of {experiment.running_median})")
     fig.tight_layout()
     tmp = path.with_suffix(".tmp.png")
