@@ -31,8 +31,6 @@ result files (EXECUTION_KEYS) may differ on resume; the folder's config.yaml kee
 from __future__ import annotations
 
 import fcntl
-import hashlib
-import io
 import json
 import os
 import socket
@@ -46,6 +44,8 @@ import numpy as np
 
 from taskalloc_ros.core.config import Config, ConfigError, load_config
 from taskalloc_ros.evolution.algorithms import Algorithm, ToldGeneration, make_algorithm
+from taskalloc_ros.storage import (csv_line, fsync_dir, json_bytes, npy_bytes, npz_bytes, number,
+                                   sha256, write_atomic)
 
 CONFIG = "config.yaml"
 GENERATIONS = "generations.csv"
@@ -129,53 +129,7 @@ def make_evaluator(cfg: Config, name: str | None = None) -> Evaluator:
     raise RunError(f"unknown evaluator {name!r} (known: batch, graph)")
 
 
-# --- files ----------------------------------------------------------------------------------
-
-
-def fsync_dir(folder: Path) -> None:
-    """Flush a folder's entries (new names, renames) to disk."""
-    fd = os.open(folder, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write a file so that it holds its old or its whole new content, even after SIGKILL."""
-    temporary = path.with_name(f".{path.name}.tmp")
-    with open(temporary, "wb") as handle:
-        handle.write(data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(temporary, path)
-    fsync_dir(path.parent)
-
-
-def sha256(path: Path) -> str:
-    """Return the hex SHA-256 of a file."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        for block in iter(lambda: handle.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
-def npy_bytes(array: np.ndarray) -> bytes:
-    """Return the .npy encoding of an array."""
-    buffer = io.BytesIO()
-    np.save(buffer, array, allow_pickle=False)
-    return buffer.getvalue()
-
-
-def number(value: float) -> str:
-    """Return a float as the shortest text that reads back to the same float."""
-    return repr(float(value))
-
-
-def csv_line(values) -> bytes:
-    """Return one CSV line (no quoting needed: numbers and plain words only)."""
-    return (",".join(str(v) for v in values) + "\n").encode("ascii")
+# --- files (their bytes and atomic writes: taskalloc_ros.storage) ---------------------------
 
 
 def flat_items(node: Any, prefix: str = "") -> dict[str, Any]:
@@ -538,9 +492,7 @@ def write_checkpoint(folder: RunFolder, state: Mapping, meta: Mapping) -> None:
     arrays = {f"state__{k}": v for k, v in state.items() if isinstance(v, np.ndarray)}
     plain = {k: v for k, v in state.items() if not isinstance(v, np.ndarray)}
     record = json.dumps({"state": plain, "meta": dict(meta)}, sort_keys=True)
-    buffer = io.BytesIO()
-    np.savez(buffer, record=np.array(record), **arrays)
-    write_atomic(folder / CHECKPOINT, buffer.getvalue())
+    write_atomic(folder / CHECKPOINT, npz_bytes(record=np.array(record), **arrays))
 
 
 def read_checkpoint(folder: RunFolder) -> tuple[dict, dict]:
@@ -684,7 +636,7 @@ def finish(plan: RunPlan, recorder: Recorder) -> dict:
             groups = groups[dropped:]
         write_atomic(folder.group_file(name), npy_bytes(groups))
     summary = make_summary(plan)
-    write_atomic(folder / SUMMARY, (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode())
+    write_atomic(folder / SUMMARY, json_bytes(summary))
     remove_raw_logs(plan)
     return summary
 

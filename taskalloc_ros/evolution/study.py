@@ -25,9 +25,9 @@ from typing import Callable, Iterable, Mapping
 
 from taskalloc_ros.core.config import Config, ConfigError
 from taskalloc_ros.evolution.run import (SUMMARY, RunError, check_writable, config_differences,
-                                         csv_line, fsync_dir, number, plan_run, run_evolution,
-                                         sha256, write_atomic)
+                                         plan_run, run_evolution)
 from taskalloc_ros.evolution.run import RunFolder, folder_status, result_differences
+from taskalloc_ros.storage import csv_line, fsync_dir, number, sha256, write_atomic
 from taskalloc_ros.core.config import load_config
 
 STUDY_CONFIG = "study.yaml"

@@ -23,10 +23,11 @@ from typing import Callable, Iterable
 import numpy as np
 
 from taskalloc_ros.core.config import Config, config_dir, load_config
-from taskalloc_ros.evolution.run import RunError, write_atomic
+from taskalloc_ros.evolution.run import RunError
 from taskalloc_ros.postevaluation.pipeline import postevaluate_study, read_summary
 from taskalloc_ros.postevaluation.report import write_report
 from taskalloc_ros.postevaluation.selection import M_OPTIMUM
+from taskalloc_ros.storage import json_bytes, write_atomic
 
 DEFAULT_OUT = Path("results") / "main"
 STAGES = 4
@@ -118,7 +119,7 @@ def replay_best(study_dir: Path, out: Path, cfg: Config, sequences: list[str],
         "faults": len(result.get("faults") or []),
         "result": {k: v for k, v in result.items() if k not in ("records", "trials", "faults")},
     }
-    write_atomic(record, (json.dumps(info, indent=2, default=str) + "\n").encode("utf-8"))
+    write_atomic(record, json_bytes(info, sort_keys=False, default=str))
     return info
 
 

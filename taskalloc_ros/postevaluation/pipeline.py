@@ -37,9 +37,7 @@ unchanged, and resumes a long test from its last saved chunk.
 
 from __future__ import annotations
 
-import csv
 import hashlib
-import io
 import json
 import sys
 import time
@@ -50,9 +48,10 @@ from typing import Callable, Iterable, Mapping
 import numpy as np
 
 from taskalloc_ros.core.config import Config, ConfigError, load_config
-from taskalloc_ros.evolution.run import (CONFIG, SUMMARY, RunError, RunFolder, flat_items,
-                                         npy_bytes, number, write_atomic)
+from taskalloc_ros.evolution.run import CONFIG, SUMMARY, RunError, RunFolder, flat_items
 from taskalloc_ros.postevaluation import selection as sel
+from taskalloc_ros.storage import (csv_bytes, json_bytes, npy_bytes, npz_bytes, read_csv,
+                                   write_atomic)
 
 FOLDER = "postevaluation"
 STATE = "state.json"
@@ -83,34 +82,7 @@ class PostevaluationError(RunError):
     """The post-evaluation cannot run: the message says why."""
 
 
-# --- small file helpers -----------------------------------------------------------------------
-
-
-def csv_bytes(header: Iterable[str], rows: Iterable[Iterable]) -> bytes:
-    """Return CSV text (numbers and plain words) as bytes."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(list(header))
-    for row in rows:
-        writer.writerow([number(v) if isinstance(v, (float, np.floating)) else v for v in row])
-    return buffer.getvalue().encode("utf-8")
-
-
-def read_csv(path: Path) -> list[dict[str, str]]:
-    """Return a CSV file's rows as {column: text}."""
-    with open(path, newline="", encoding="utf-8") as handle:
-        return list(csv.DictReader(handle))
-
-
-def npz_bytes(**arrays) -> bytes:
-    """Return the .npz encoding of some arrays."""
-    buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
-    return buffer.getvalue()
-
-
-def json_bytes(value) -> bytes:
-    return (json.dumps(value, indent=2, sort_keys=True) + "\n").encode("utf-8")
+# --- keys (the files' bytes and atomic writes: taskalloc_ros.storage) -----------------------------
 
 
 def digest(*parts) -> str:

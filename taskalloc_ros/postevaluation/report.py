@@ -15,7 +15,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -25,11 +24,11 @@ from typing import Iterable, Mapping
 import numpy as np
 
 from taskalloc_ros.core.config import Config, ConfigError, load_config
-from taskalloc_ros.evolution.run import write_atomic
 from taskalloc_ros.postevaluation import paper
-from taskalloc_ros.postevaluation.pipeline import (FOLDER, PostevaluationError, csv_bytes,
-                                                   read_csv, read_summary, study_run_folders)
+from taskalloc_ros.postevaluation.pipeline import (FOLDER, PostevaluationError, read_summary,
+                                                   study_run_folders)
 from taskalloc_ros.postevaluation.selection import M_OPTIMUM, percent_of_optimum
+from taskalloc_ros.storage import csv_bytes, json_bytes, read_csv, write_atomic
 
 FIGURES = ("fig3_best_groups.png", "fig4_homogeneous.png", "fig5_trajectories.png",
            "fig6_replacement.png", "fig7_scalability.png")
@@ -614,5 +613,5 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
     info = {"out": str(out), "table1": t1, "wilcoxon": tests, "figures": list(FIGURES),
             "seconds": round(time.perf_counter() - began, 2), "runs": len(study.runs),
             "missing": study.missing}
-    write_atomic(out / "report.json", (json.dumps(info, indent=2, default=str) + "\n").encode())
+    write_atomic(out / "report.json", json_bytes(info, sort_keys=False, default=str))
     return info
