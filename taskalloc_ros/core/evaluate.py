@@ -1,7 +1,9 @@
 """Evaluate groups on t-sequences: per-trial records and the aggregates M_bar, L_bar, F_bar.
 
 Two engines give the same numbers: `core` (the readable reference loop, any controllers) and
-`batch` (the compiled engine, CTRNN genotypes only). Both read the same per-trial draws.
+`batch` (the compiled engine, CTRNN genotypes only). Both read the same per-trial draws. The
+engine is chosen by name in `core.engines`; `batch` lives in taskalloc_ros.engine.evaluate
+and is registered from above (taskalloc_ros/__init__.py), so the core never imports it.
 """
 
 from __future__ import annotations
@@ -11,8 +13,9 @@ from typing import Sequence
 
 import numpy as np
 
+from . import engines
 from .config import Config
-from .ctrnn import N_GENES, CTRNNController, check_genotype, decode_group
+from .ctrnn import N_GENES, CTRNNController, check_genotype
 from .fitness import F_bar, L_bar, M_bar
 from .model import Model
 from .params import (OUT_COLLISIONS, OUT_EARLY_END, OUT_FROZEN, OUT_M_EV, OUT_P, OUT_S1, OUT_S3,
@@ -20,6 +23,7 @@ from .params import (OUT_COLLISIONS, OUT_EARLY_END, OUT_FROZEN, OUT_M_EV, OUT_P,
 from .randomness import STREAM_EVOLUTION, TrialDraws, sequence_draws
 from .trial import ENVIRONMENTS, Controller, TrialRecord, run_sequence
 
+# The engines of `taskalloc evaluate --engine`; core.engines has every registered one (graph too).
 ENGINES = ("batch", "core")
 __all__ = ["GroupEvaluation", "STREAM_EVOLUTION", "evaluate_groups", "evaluate_controllers",
            "check_sequences", "as_groups"]
@@ -150,7 +154,7 @@ def build_draws(cfg: Config, groups: int, robots: int, sequences: list[str], run
         trials=per_set)
 
 
-def _evaluation_from_arrays(sequences, out_float, out_int, out_robot, phase2) -> GroupEvaluation:
+def evaluation_from_arrays(sequences, out_float, out_int, out_robot, phase2) -> GroupEvaluation:
     return GroupEvaluation(
         sequences=sequences, m_ev=out_float[..., OUT_M_EV], u=out_float[..., OUT_U],
         p=out_float[..., OUT_P], collisions=out_int[..., OUT_COLLISIONS],
@@ -159,7 +163,7 @@ def _evaluation_from_arrays(sequences, out_float, out_int, out_robot, phase2) ->
         tasks=out_robot[..., OUT_TASK, :], frozen=out_robot[..., OUT_FROZEN, :].astype(bool))
 
 
-def _empty_outputs(groups: int, n_seq: int, trials: int, robots: int):
+def empty_outputs(groups: int, n_seq: int, trials: int, robots: int):
     return (np.zeros((groups, n_seq, trials, 3)), np.zeros((groups, n_seq, trials, 3), dtype=np.int64),
             np.zeros((groups, n_seq, trials, 4, robots), dtype=np.int64))
 
@@ -186,38 +190,32 @@ def evaluate_controllers(controller_groups: Sequence[Sequence[Controller]], cfg:
     model = Model.from_config(cfg)
     robots = len(controller_groups[0])
     draws = build_draws(cfg, len(controller_groups), robots, sequences, run_seed, generation, stream)
-    outputs = _empty_outputs(len(controller_groups), len(sequences), len(sequences[0]), robots)
+    outputs = empty_outputs(len(controller_groups), len(sequences), len(sequences[0]), robots)
     for g, controllers in enumerate(controller_groups):
         for s, sequence in enumerate(sequences):
             trials: list[TrialDraws] = draws.trials[draws.draw_of_job[g, s]]
             _fill_from_records(run_sequence(model, controllers, sequence, trials, s), g, s, outputs)
     phase2 = draws.phase2[draws.draw_of_job]
-    return _evaluation_from_arrays(sequences, *outputs, phase2)
+    return evaluation_from_arrays(sequences, *outputs, phase2)
 
 
 def evaluate_groups(groups, cfg: Config, *, run_seed: int, generation: int = 0,
                     stream: int = STREAM_EVOLUTION, sequences: Sequence[str] | None = None,
                     engine: str = "batch") -> GroupEvaluation:
-    """Evaluate CTRNN groups (G, R, 103) on t-sequences with the chosen engine."""
-    if engine not in ENGINES:
-        raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
-    groups = as_groups(groups, cfg["trial"]["robots"])
-    if engine == "core":
-        controller_groups = [[CTRNNController(genes, cfg) for genes in group] for group in groups]
-        return evaluate_controllers(controller_groups, cfg, run_seed=run_seed,
-                                    generation=generation, stream=stream, sequences=sequences)
-    from ..engine.batch import run_jobs, set_threads
+    """Evaluate CTRNN groups (G, R, 103) on t-sequences with the chosen engine (core.engines)."""
+    evaluate = engines.get(engine)
+    return evaluate(groups, cfg, run_seed=run_seed, generation=generation, stream=stream,
+                    sequences=sequences)
 
-    sequences = check_sequences(sequences or cfg["evaluation"]["sequences"])
-    model = Model.from_config(cfg)
-    n_groups, robots = groups.shape[0], groups.shape[1]
-    draws = build_draws(cfg, n_groups, robots, sequences, run_seed, generation, stream)
-    networks = np.ascontiguousarray(np.array([decode_group(group, cfg) for group in groups]))
-    envs = np.array([[ENVIRONMENTS[ch] for ch in s] for s in sequences], dtype=np.int64)
-    outputs = _empty_outputs(n_groups, len(sequences), len(sequences[0]), robots)
-    set_threads(int(cfg["engine"]["threads"]))
-    run_jobs(networks, envs, draws.draw_of_job, draws.nest_radius, draws.light, draws.phase2,
-             draws.start_poses, draws.ir_noise, draws.motor_noise, model.params, model.ir_axes,
-             model.ir_table, model.ir_table_meta, model.neuron_table, model.neuron_counts, *outputs,
-             slots=int(cfg["engine"]["slots"]))
-    return _evaluation_from_arrays(sequences, *outputs, draws.phase2[draws.draw_of_job])
+
+def evaluate_groups_core(groups, cfg: Config, *, run_seed: int, generation: int = 0,
+                         stream: int = STREAM_EVOLUTION,
+                         sequences: Sequence[str] | None = None) -> GroupEvaluation:
+    """Evaluate CTRNN groups with the reference core (engine "core")."""
+    groups = as_groups(groups, cfg["trial"]["robots"])
+    controller_groups = [[CTRNNController(genes, cfg) for genes in group] for group in groups]
+    return evaluate_controllers(controller_groups, cfg, run_seed=run_seed,
+                                generation=generation, stream=stream, sequences=sequences)
+
+
+engines.register("core", lambda: evaluate_groups_core)

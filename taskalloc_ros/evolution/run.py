@@ -81,6 +81,7 @@ ARCHIVE_COLUMNS = ("generation", "place", "group", "M_bar", "L_bar", "F_bar", "r
 
 # (groups, generation) -> (M_bar, L_bar), both float64 (groups,)
 Evaluator = Callable[[np.ndarray, int], tuple[np.ndarray, np.ndarray]]
+EVALUATORS = ("batch", "graph")  # evolution.evaluator's choices: engines of core.engines
 
 
 class RunError(Exception):
@@ -91,42 +92,34 @@ class RunError(Exception):
 
 
 def make_evaluator(cfg: Config, name: str | None = None) -> Evaluator:
-    """Return the evaluator named by `name` or cfg's evolution.evaluator (batch or graph)."""
+    """Return the evaluator named by `name` or cfg's evolution.evaluator (batch or graph).
+
+    Evaluators are evaluation engines, chosen by name in `core.engines` (the graph's is
+    registered from above): evolution never imports the graph.
+    """
     name = name or cfg["evolution"]["evaluator"]
     seed = int(cfg["evolution"]["seed"])
     try:
-        from taskalloc_ros.core.evaluate import STREAM_EVOLUTION, evaluate_groups
+        from taskalloc_ros.core import engines
+        from taskalloc_ros.core.evaluate import STREAM_EVOLUTION
     except ImportError as error:
         raise RunError(
             f"the evaluation API (taskalloc_ros.core.evaluate) is not available: {error}"
         )
-    if name == "batch":
+    if name not in EVALUATORS:
+        raise RunError(f"unknown evaluator {name!r} (known: {', '.join(EVALUATORS)})")
+    try:
+        evaluate_groups = engines.get(name)
+    except ImportError as error:
+        raise RunError(f"the {name} evaluator is not available: {error}")
 
-        def evaluate(groups: np.ndarray, generation: int):
-            result = evaluate_groups(
-                groups, cfg, run_seed=seed, generation=generation,
-                stream=STREAM_EVOLUTION, engine="batch",
-            )
-            return result.M_bar, result.L_bar
+    def evaluate(groups: np.ndarray, generation: int):
+        result = evaluate_groups(
+            groups, cfg, run_seed=seed, generation=generation, stream=STREAM_EVOLUTION
+        )
+        return result.M_bar, result.L_bar
 
-        return evaluate
-    if name == "graph":
-        try:
-            from taskalloc_ros.graph.evaluator import evaluate_groups_graph
-        except ImportError as error:
-            raise RunError(
-                "the graph evaluator (taskalloc_ros.graph.evaluator.evaluate_groups_graph) is not "
-                f"available: {error}"
-            )
-
-        def evaluate(groups: np.ndarray, generation: int):
-            result = evaluate_groups_graph(
-                groups, cfg, run_seed=seed, generation=generation, stream=STREAM_EVOLUTION
-            )
-            return result.M_bar, result.L_bar
-
-        return evaluate
-    raise RunError(f"unknown evaluator {name!r} (known: batch, graph)")
+    return evaluate
 
 
 # --- files (their bytes and atomic writes: taskalloc_ros.storage) ---------------------------
