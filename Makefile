@@ -1,6 +1,7 @@
 # taskalloc_ros: two-command set-up on a machine with only Python 3.11, cmake and g++.
-#   make run    set up (if needed), then the main job
-#   make test   set up (if needed), then the test suite
+#   make run        set up (if needed), then the main job
+#   make test       set up (if needed), then the guard rails (make lint) and the test suite
+#   make lint       ruff check + the import-linter contracts of pyproject.toml
 # `make setup` is idempotent: stamp files under .venv/.stamps record what is up to date,
 # so a second run rebuilds nothing and takes seconds.
 
@@ -24,13 +25,14 @@ MSG_FILES   := $(MSG_SRC)/CMakeLists.txt $(MSG_SRC)/package.xml \
 MAIN_JOB    ?= $(VENV)/bin/taskalloc run
 BENCH_JOB   ?= $(VENV)/bin/taskalloc bench
 PYTEST_ARGS ?= -q
+LINT_PATHS  := taskalloc_ros test setup.py launch
 
 # DDS hygiene for everything started from here (see taskalloc_ros/ros_env.py;
 # test/conftest.py also picks a ROS_DOMAIN_ID of its own for each test run).
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export FASTDDS_DEFAULT_PROFILES_FILE ?= $(CURDIR)/config/fastdds_localhost.xml
 
-.PHONY: setup prereqs test run bench clean
+.PHONY: setup prereqs test lint run bench clean
 
 setup: prereqs $(STAMPS)/editable
 
@@ -87,7 +89,13 @@ $(STAMPS)/editable: $(STAMPS)/msgs setup.py setup.cfg pyproject.toml package.xml
 	$(PIP) install -q $(CONSTRAINTS) --no-build-isolation -e '.[test,ray]'
 	@touch $@
 
-test: setup
+# Guard rails (CONTRIBUTING.md): ruff's checks, then the layers (lint-imports reads
+# pyproject.toml and analyses this checkout's taskalloc_ros, whatever the venv points at).
+lint: setup
+	$(VENV)/bin/ruff check $(LINT_PATHS)
+	PYTHONPATH=$(CURDIR) $(VENV)/bin/lint-imports --no-cache --no-logo
+
+test: setup lint
 	$(VPY) -m pytest $(PYTEST_ARGS) test
 
 run: setup

@@ -37,7 +37,9 @@ PYTHON_DEPENDENCIES = {
     'mcap-ros2-support': None,
 }
 EXTRAS = {
-    'test': ['pytest'],
+    # pytest runs the suite; ruff and import-linter are the guard rails (`make lint`,
+    # test/test_guard_rails.py): no rosdep keys, pip only.
+    'test': ['pytest', 'ruff', 'import-linter'],
     'ray': ['ray[default]'],
 }
 

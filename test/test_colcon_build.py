@@ -8,7 +8,6 @@ Deselect with -m "not colcon".
 import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest

@@ -213,7 +213,8 @@ def test_compiled_step_equals_the_core_trial_step_from_the_same_state(cfg, genot
         trial.advance(wheels)
         new = step_compiled(k, phase, trial.env_code, draws.nest_radius, draws.light_x,
                             draws.light_y, draws.ir_noise, draws.motor_noise, engine["phys"],
-                            engine["state"], engine["raw"], engine["scratch"], engine["wheels"], engine["poses"], engine["trig"], engine["frozen"],
+                            engine["state"], engine["raw"], engine["scratch"], engine["wheels"],
+                            engine["poses"], engine["trig"], engine["frozen"],
                             engine["blocked_prev"], engine["blocked_now"], engine["s1"],
                             engine["s3"], engine["phase2_in_nest"], engine["visit_run"],
                             engine["visited"], p, model.ir_axes, model.ir_table,

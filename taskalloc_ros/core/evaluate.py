@@ -86,7 +86,7 @@ class GroupEvaluation:
         trials = self.tasks.reshape(groups, -1, self.tasks.shape[-1])
         self.M_bar = np.array([M_bar(self.m_ev[g]) for g in range(groups)])
         self.L_bar = np.array([L_bar(trials[g], envs) for g in range(groups)])
-        self.F_bar = np.array([F_bar(m, l) for m, l in zip(self.M_bar, self.L_bar)])
+        self.F_bar = np.array([F_bar(m, l_bar) for m, l_bar in zip(self.M_bar, self.L_bar)])
 
     @property
     def groups(self) -> int:

@@ -515,8 +515,8 @@ def runs_markdown(study: Study) -> str:
              "most plastic robot: clonal M̄ | homogeneous agents | evolution | post-evaluation |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for row in runs_rows(study):
-        (c, s, m, l, g, d, robot, pm, agents, evo_s, post_s) = row
-        lines.append(f"| {c}/seed_{s} | {m:.3f} ({100 * m / M_OPTIMUM:.1f} %) | {l:.2f} | {g} | "
+        (c, s, m, l_bar, g, d, robot, pm, agents, evo_s, post_s) = row
+        lines.append(f"| {c}/seed_{s} | {m:.3f} ({100 * m / M_OPTIMUM:.1f} %) | {l_bar:.2f} | {g} | "
                      f"{d} | {robot}: {pm:.3f} | {agents} | {_duration(evo_s)} | "
                      f"{_duration(post_s)} |")
     return "\n".join(lines) + "\n"
