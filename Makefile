@@ -1,6 +1,7 @@
 # taskalloc_ros: two-command set-up on a machine with only Python 3.11, cmake and g++.
 #   make run        set up (if needed), then the main job
 #   make test       set up (if needed), then the guard rails (make lint) and the test suite
+#   make test-fast  the edit-test loop: core, operators, algorithms, config (no DDS, no compile)
 #   make lint       ruff check + the import-linter contracts of pyproject.toml
 # `make setup` is idempotent: stamp files under .venv/.stamps record what is up to date,
 # so a second run rebuilds nothing and takes seconds.
@@ -26,13 +27,16 @@ MAIN_JOB    ?= $(VENV)/bin/taskalloc run
 BENCH_JOB   ?= $(VENV)/bin/taskalloc bench
 PYTEST_ARGS ?= -q
 LINT_PATHS  := taskalloc_ros test setup.py launch
+# No DDS, no numba compile (tests marked `engine` are left out): under a minute.
+FAST_TESTS  ?= $(wildcard test/test_core_*.py test/test_config*.py) \
+               test/test_evolution_operators.py test/test_evolution_algorithms.py
 
 # DDS hygiene for everything started from here (see taskalloc_ros/ros_env.py;
 # test/conftest.py also picks a ROS_DOMAIN_ID of its own for each test run).
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export FASTDDS_DEFAULT_PROFILES_FILE ?= $(CURDIR)/config/fastdds_localhost.xml
 
-.PHONY: setup prereqs test lint run bench clean
+.PHONY: setup prereqs test test-fast lint run bench clean
 
 setup: prereqs $(STAMPS)/editable
 
@@ -97,6 +101,9 @@ lint: setup
 
 test: setup lint
 	$(VPY) -m pytest $(PYTEST_ARGS) test
+
+test-fast: setup
+	$(VPY) -m pytest $(PYTEST_ARGS) -m "not engine" $(FAST_TESTS)
 
 run: setup
 	$(MAIN_JOB)

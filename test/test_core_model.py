@@ -380,6 +380,7 @@ def test_ctrnn_follows_equations_1_to_3_for_one_step():
     assert controller.act(raw) == pytest.approx(tuple(2 * motor - 1), abs=1e-12)
 
 
+@pytest.mark.engine
 def test_heading_cos_sin_is_within_two_ulp_and_compiles_to_the_same_bits():
     from decimal import Decimal, localcontext
 
@@ -419,6 +420,7 @@ def test_heading_cos_sin_is_within_two_ulp_and_compiles_to_the_same_bits():
     assert np.array_equal(out, ours)
 
 
+@pytest.mark.engine
 def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same_bits():
     from decimal import Decimal, localcontext
 
@@ -478,6 +480,7 @@ def test_a_trial_replays_alone_from_its_seed_tuple():
     assert np.array_equal(first.start_poses, alone.start_poses)
 
 
+@pytest.mark.engine
 def test_groups_of_other_sizes_up_to_11_run():
     short = CFG.with_overrides({"trial": {"steps": 60, "phase1_steps": 10, "phase2_steps_range": [20, 25]}})
     for robots in (3, 8, 11):
@@ -486,6 +489,7 @@ def test_groups_of_other_sizes_up_to_11_run():
         assert 0.0 <= result.M_bar[0] <= 7.0 and 0.0 <= result.L_bar[0] <= robots
 
 
+@pytest.mark.engine
 def test_evaluate_cli_prints_m_bar_and_l_bar_in_range_identically_for_the_same_seed(tmp_path):
     group = tmp_path / "group.npy"
     np.save(group, np.random.default_rng(11).uniform(size=(R, N_GENES)))
