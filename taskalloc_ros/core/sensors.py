@@ -7,7 +7,8 @@ IR model (open point 3): an obstacle (only other robots are obstacles) at gap `g
 two bodies, seen at angle delta from a sensor's axis, adds
     (1 - gap / ir_range)^n * (cos(delta) - cos(aperture)) / (1 - cos(aperture))
 when gap < ir_range and |delta| < aperture (a lobe that is 1 on the axis and 0 at the cone's
-edge; n = 2, or 1 with sensors.ir_falloff: linear); a sensor's reading is the sum clipped to 1, plus uniform noise, clipped to [0, 1].
+edge; n = 2, or 1 with sensors.ir_falloff: linear); a sensor's reading is the sum clipped to 1,
+plus uniform noise, clipped to [0, 1].
 An Evorobot-format sample table can replace the parametric response.
 
 Geometry is done in the robot's frame (forward, left) with unit vectors, so no angle needs a
