@@ -373,8 +373,8 @@ def write_report(experiment: Experiment, out: Path, runs: list[ExperimentRun],
     columns = list(rows[0]) if rows else list(TABLE_COLUMNS)
     lines = [",".join(columns)] + [",".join(str(r[c]) for c in columns) for r in rows]
     write_atomic(out / TABLE, ("\n".join(lines) + "\n").encode())
-    curves = {run.name: best_M_bar_per_generation(run.folder) for run in runs
-              if run.name in results}
+    curves = {run.name: best_M_bar_per_generation(run.folder)[:results[run.name]["generations"]]
+              for run in runs if run.name in results}
     traj = ["variant,condition,seed,generation,best_M_bar"]
     for run in runs:
         if run.name in curves:
@@ -382,17 +382,23 @@ def write_report(experiment: Experiment, out: Path, runs: list[ExperimentRun],
                      for g, v in enumerate(curves[run.name])]
     write_atomic(out / TRAJECTORIES, ("\n".join(traj) + "\n").encode())
     plot_trajectories(experiment, runs, curves, out / FIGURE)
+    lengths = sorted({len(c) for c in curves.values()})
+    if len(lengths) > 1:   # a screen of short runs beside long ones: also a zoom on the short
+        plot_trajectories(experiment, runs, curves, out / f"evolvability_first_{lengths[0]}.png",
+                          last=lengths[0])
 
 
 def plot_trajectories(experiment: Experiment, runs: list[ExperimentRun],
-                      curves: Mapping[str, np.ndarray], path: Path) -> None:
+                      curves: Mapping[str, np.ndarray], path: Path, last: int | None = None
+                      ) -> None:
     """Plot each run's running-median best M_bar per generation, one panel per condition."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    conditions = [c for c in experiment.conditions if any(r.condition == c for r in runs)]
+    conditions = [c for c in experiment.conditions
+                  if any(r.condition == c and r.name in curves for r in runs)]
     fig, axes = plt.subplots(1, max(1, len(conditions)), figsize=(5.5 * max(1, len(conditions)), 4.2),
                              squeeze=False, sharey=True)
     colours = {v.name: f"C{i % 10}" for i, v in enumerate(experiment.variants)}
@@ -401,14 +407,14 @@ def plot_trajectories(experiment: Experiment, runs: list[ExperimentRun],
         for run in runs:
             if run.condition != condition or run.name not in curves:
                 continue
-            smooth = running_median(curves[run.name], experiment.running_median)
+            smooth = running_median(curves[run.name], experiment.running_median)[:last]
             label = None if run.variant.name in labelled else run.variant.name
             labelled.add(run.variant.name)
             ax.plot(smooth, color=colours[run.variant.name], lw=1.2, label=label)
         for threshold in experiment.thresholds:
             ax.axhline(threshold, color="grey", lw=0.5, ls=":")
         ax.set_title(f"evo-{'clonal' if condition == 'clonal' else 'aclonal-' + condition}")
-        ax.set_xlabel("generation")
+        ax.set_xlabel("generation" if last is None else f"generation (first {last})")
         ax.set_ylim(1.5, 7.0)
         if labelled:
             ax.legend(fontsize=7, loc="lower right")
