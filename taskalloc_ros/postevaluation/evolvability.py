@@ -350,7 +350,9 @@ def table_rows(experiment: Experiment, runs: list[ExperimentRun], results: Mappi
         if run.name not in results:
             continue
         final = results[run.name]["final"]
-        smooth = running_median(best_M_bar_per_generation(run.folder), experiment.running_median)
+        measured = results[run.name]["generations"]
+        smooth = running_median(best_M_bar_per_generation(run.folder)[:measured],
+                                experiment.running_median)
         row = {"variant": run.variant.name, "condition": run.condition, "seed": run.seed,
                "generations": results[run.name]["generations"]}
         for threshold in experiment.thresholds:
