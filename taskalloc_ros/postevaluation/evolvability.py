@@ -33,7 +33,7 @@ import yaml
 
 from taskalloc_ros.core.config import Config, ConfigError, config_dir, load_config
 from taskalloc_ros.core.params import TASK_F, TASK_P
-from taskalloc_ros.evolution.algorithms import CONDITIONS
+from taskalloc_ros.evolution.algorithms import CONDITIONS, make_algorithm
 from taskalloc_ros.evolution.run import (GENERATIONS, RunError, load_results, run_evolution,
                                          write_atomic)
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
@@ -189,8 +189,16 @@ def best_M_bar_per_generation(folder: Path) -> np.ndarray:
 
 
 def running_median(values: np.ndarray, window: int) -> np.ndarray:
-    """Return the median of each value and the window - 1 before it (fewer at the start)."""
-    return np.array([np.median(values[max(0, i - window + 1):i + 1]) for i in range(len(values))])
+    """Return the median of each value and the window - 1 before it (fewer at the start).
+
+    Of an even count the lower middle value, so that one lucky generation never counts, not
+    even among the first few.
+    """
+    out = np.empty(len(values))
+    for i in range(len(values)):
+        part = np.sort(values[max(0, i - window + 1):i + 1])
+        out[i] = part[(len(part) - 1) // 2]
+    return out
 
 
 def first_reaching(values: np.ndarray, threshold: float) -> int | None:
@@ -296,6 +304,11 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     workers = max(1, min(workers or os.cpu_count() or 1, len(runs)))
     threads = threads or max(1, (os.cpu_count() or 1) // workers)
     configs = {run.name: run_config(experiment, run, threads) for run in runs}
+    for name, cfg in configs.items():   # sizes that do not fit: refused before anything runs
+        try:
+            make_algorithm(cfg)
+        except ConfigError as error:
+            raise ConfigError(f"{experiment.source}: run {name}: {error}") from None
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / EXPERIMENT, Path(experiment.source).read_bytes())
     results: dict[str, dict] = {}
