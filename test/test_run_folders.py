@@ -419,6 +419,12 @@ def test_status_of_a_study_with_finished_running_and_not_started_runs(tmp_path, 
     assert f"running (pid {holder.pid})" in text
     # the folder above the study finds it too
     assert [r["run"] for r in collect(tmp_path)["runs"]][0] == "study/clonal/seed_1"
+    # a study that now plans more generations: its finished run is idle until the study grows it
+    (study / STUDY_CONFIG).write_text(cfg.with_overrides({"evolution": {"generations": 9}})
+                                      .dump_yaml())
+    first = collect(study)["runs"][0]
+    assert (first["state"], first["generations_done"], first["generations_planned"]) == \
+        ("idle", 6, 9)
 
 
 def test_status_of_a_folder_without_runs_is_an_error(tmp_path, capsys):

@@ -19,6 +19,7 @@ from taskalloc_ros.evolution.status import STUDY_CONFIG, complete_rows, study_en
 
 M_OPTIMUM = 7.0  # M_bar of a perfect group (postevaluation.selection's M_OPTIMUM)
 CSV_COLUMNS = ("run", "generation", "best_M_bar", "best_L_bar")
+LINE_STYLES = ("-", "--", "-.", ":")  # with the colours: runs that coincide stay visible
 
 
 def curves(folder: Path) -> dict[str, list]:
@@ -96,9 +97,11 @@ def draw(path: Path, labels: list[str], data: list[dict]) -> None:
     import matplotlib.pyplot as plt
 
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 6.4), dpi=110, sharex=True)
-    for label, curve in zip(labels, data):
-        top.plot(curve["generation"], curve["best_M_bar"], label=label, linewidth=1.3)
-        bottom.plot(curve["generation"], curve["best_L_bar"], label=label, linewidth=1.3)
+    for index, (label, curve) in enumerate(zip(labels, data)):
+        style = {"label": label, "linewidth": 1.4,
+                 "linestyle": LINE_STYLES[index % len(LINE_STYLES)]}
+        top.plot(curve["generation"], curve["best_M_bar"], **style)
+        bottom.plot(curve["generation"], curve["best_L_bar"], **style)
     top.axhline(M_OPTIMUM, color="0.6", linestyle=":", linewidth=1)
     top.set_ylim(0, M_OPTIMUM * 1.05)
     top.set_ylabel("M̄ of the best group")

@@ -305,13 +305,14 @@ def lock_holder(folder: Path) -> tuple[bool, str]:
     except OSError:
         return False, ""
     with handle:
-        text = handle.read().strip()
         try:
             fcntl.flock(handle, fcntl.LOCK_SH | fcntl.LOCK_NB)
         except OSError:
-            return True, text
-        fcntl.flock(handle, fcntl.LOCK_UN)
-        return False, text
+            return True, handle.read().strip()
+        try:  # nobody holds it: what it says is stale (a killed holder's)
+            return False, handle.read().strip()
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def check_writable(path: Path) -> None:

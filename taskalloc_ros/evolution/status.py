@@ -6,6 +6,9 @@ the pid and host), and an ETA from the pace of its last generations in timings.l
 
     generations done   finished: the planned number; running: the rows of generations.csv;
                        idle: the generations of its checkpoint (what a resume keeps)
+    planned            the run's config.yaml, or in a study the study's (a run finished at fewer
+                       generations than its study now plans is idle: the next `taskalloc study`
+                       grows it)
     post-evaluated     yes (postevaluation/summary.json of the run as it is now), stale (of a
                        shorter run: it grew since), partial, running, no
     ETA                median seconds of the last PACE_GENERATIONS generations (timings.log)
@@ -99,11 +102,11 @@ def run_status(folder: Path, name: str, *, condition: str | None = None,
     evolution = cfg["evolution"]
     status.update(condition=evolution["condition"], seed=int(evolution["seed"]),
                   generations_planned=int(evolution["generations"]))
-    planned = status["generations_planned"]
+    own, planned = status["generations_planned"], planned or status["generations_planned"]
     rows = complete_rows(folder / GENERATIONS)
     finished = (folder / SUMMARY).is_file()
     if finished:
-        done, state = planned, "finished"
+        done, state = own, "finished"
     elif held:
         done, state = len(rows), "running"
     else:
@@ -113,7 +116,10 @@ def run_status(folder: Path, name: str, *, condition: str | None = None,
                 done = int(read_checkpoint(RunFolder(folder))[1]["generations_done"])
             except (RunError, KeyError, ValueError):
                 done = 0
-    status.update(state=state, generations_done=min(done, len(rows)) if rows else 0)
+    if planned != own and state == "finished":
+        state = "idle"  # a study's run finished at fewer generations than the study now plans
+    status.update(state=state, generations_planned=planned,
+                  generations_done=min(done, len(rows)) if rows else 0)
     kept = rows[:status["generations_done"]]
     scores = []
     for row in kept:
@@ -128,10 +134,10 @@ def run_status(folder: Path, name: str, *, condition: str | None = None,
     words = holder.split()
     if words and words[0].isdigit():
         status.update(pid=int(words[0]), host=words[1] if len(words) > 1 else None)
-    status["postevaluated"] = postevaluation_state(folder, finished, planned)
+    status["postevaluated"] = postevaluation_state(folder, finished, own)
     pace = seconds_per_generation(folder)
     status["seconds_per_generation"] = pace
-    if not finished and pace is not None:
+    if state != "finished" and pace is not None:
         status["eta_s"] = pace * max(0, planned - status["generations_done"])
         if state == "running":
             status["eta_at"] = time.strftime("%Y-%m-%dT%H:%M:%S",
