@@ -37,7 +37,7 @@ PYTHON_DEPENDENCIES = {
     'mcap-ros2-support': None,
 }
 EXTRAS = {
-    'test': ['pytest'],
+    'test': ['pytest', 'hypothesis'],
     'ray': ['ray[default]'],
 }
 

@@ -101,10 +101,16 @@ def task_counts(tasks: np.ndarray, environments: np.ndarray) -> np.ndarray:
 
 
 def theta(q: np.ndarray, trials: int) -> np.ndarray:
-    """Return Theta (eq 9) of task counts Q over EV trials."""
+    """Return Theta (eq 9) of task counts Q over EV trials, floored at 0.
+
+    Eq. 9 assumes each environment fills half the EV trials (a count is then at most 0.5 EV
+    and Theta lies in [0, 1], the range eq. 8 states). Where a set is unbalanced (e.g. only
+    'ABA'), a count above 0.5 EV would make 2 - Q / (0.25 EV) negative; it scores 0, as a
+    full specialist does. On balanced sets the floor never acts.
+    """
     quarter = 0.25 * trials
     q = np.asarray(q, dtype=np.float64)
-    return np.where(q <= quarter, q / quarter, 2.0 - q / quarter)
+    return np.maximum(np.where(q <= quarter, q / quarter, 2.0 - q / quarter), 0.0)
 
 
 def plasticity_index(q: np.ndarray, trials: int) -> np.ndarray:
