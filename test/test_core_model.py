@@ -322,28 +322,49 @@ def test_robots_start_in_distinct_nest_sectors_heading_within_36_degrees_of_the_
         assert d.min() >= 7.0                       # no two bodies overlap
 
 
-def test_robots_are_repositioned_only_after_an_early_end_or_a_freeze():
-    draws = sequence_draws(CFG, 1, 4, 0, 0, 0, 3)
+class Scripted:
+    """A controller that drives forward at full speed for `forward` steps of every 900-step trial
+    (counted from the t-sequence's start), then stops; forward=None: always forward."""
 
-    class Idle:
-        def reset(self):
-            pass
+    def __init__(self, forward=None):
+        self.forward, self.k = forward, 0
 
-        def act(self, raw):
-            return (0.0, 0.0)
+    def reset(self):
+        self.k = 0
 
-    class Runaway(Idle):
-        def act(self, raw):
-            return (1.0, 1.0)
+    def act(self, raw):
+        k, self.k = self.k, self.k + 1
+        return (1.0, 1.0) if self.forward is None or k % 900 < self.forward else (0.0, 0.0)
 
-    model = Model.from_config(CFG)
-    records = run_sequence(model, [Idle()], "ABA", draws)
+
+def test_robots_carry_on_from_where_the_previous_trial_left_them_when_nothing_froze():
+    """One robot, nest radius 25, start pose (5.1, 0, 0) drawn for every trial, 15 forward steps
+    (12 cm) per trial, no noise. Carried on: trial 1 ends at x = 17.1 (S1 = 120); trial 2 starts
+    there and is in the nest for m <= 9 moves (17.1 + 0.8 m < 25; m = 10 gives 25.1): S1 = 9,
+    S3 = 0; trial 3 starts at 29.1: S1 = 0. Re-placed every trial, each would score S1 = 120."""
+    cfg = CFG.with_overrides({"trial": {"steps": 900, "phase1_steps": 120},
+                              "robot": {"max_speed_cm_s": 8.0}})
+    model = Model.from_config(cfg)
+    draws = [quiet_draws([[5.1, 0.0, 0.0]], phase2=500) for _ in range(3)]
+    records = run_sequence(model, [Scripted(forward=15)], "ABA", draws)
     assert not any(r.early_end or r.any_frozen for r in records)
-    trial2 = Trial(model, draws[1], "B", draws[0].start_poses)    # idle: same poses carry on
-    assert np.allclose(trial2.poses, draws[0].start_poses)
-    records = run_sequence(model, [Runaway()], "ABA", draws)
-    assert records[0].early_end and records[1].early_end          # re-placed, runs away again
-    assert records[1].steps_run == records[0].steps_run or records[1].steps_run > 0
+    assert [r.steps_in_nest_phase1 for r in records] == [(120,), (9,), (0,)]
+    assert [r.steps_in_nest_phase3 for r in records] == [(280,), (0,), (0,)]
+
+
+def test_robots_are_re_placed_at_the_trials_own_start_pose_after_a_freeze():
+    """Always forward from (5.1, 0), (-5.3, 0), (0.3, 0) (the three trials' drawn start poses),
+    red light at (105, 0): the arena limit is x > 52.5 + 120 = 172.5, crossed after m = 210,
+    223 and 216 moves (x = 173.1 each; one move fewer gives 172.3): every robot frozen, early end
+    at those steps. Not re-placed, trial 2 would start beyond the limit and end after 1 step;
+    re-placed at trial 1's pose, it would end after 210."""
+    cfg = CFG.with_overrides({"world": {"arena_limit_radius_cm": 120.0},
+                              "trial": {"steps": 900}, "robot": {"max_speed_cm_s": 8.0}})
+    model = Model.from_config(cfg)
+    draws = [quiet_draws([[x, 0.0, 0.0]], phase2=500) for x in (5.1, -5.3, 0.3)]
+    records = run_sequence(model, [Scripted()], "ABA", draws)
+    assert [r.steps_run for r in records] == [210, 223, 216]
+    assert all(r.early_end and r.frozen == (True,) for r in records)
 
 
 # --- The CTRNN ---------------------------------------------------------------------------------------
