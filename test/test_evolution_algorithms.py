@@ -11,7 +11,10 @@ from taskalloc_ros.evolution.algorithms import (EvoAclonalMulti, EvoAclonalSingl
 
 
 def config(condition="clonal", **evolution):
-    return load_config(overrides={"evolution": {"condition": condition, "seed": 7, **evolution}})
+    """The condition's config; selection pinned (fitness-proportional unless given)."""
+    evolution = {"condition": condition, "seed": 7, "selection": "fitness_proportional",
+                 "truncation": 60, "elites": 1, **evolution}
+    return load_config(overrides={"evolution": evolution})
 
 
 def objective(groups):
@@ -83,10 +86,11 @@ def test_clonal_fitness_is_M_bar_and_parents_come_from_the_best_60():
     algorithm = make_algorithm(config("clonal", **FROZEN))
     groups = algorithm.ask()
     M = np.arange(100, dtype=float)[::-1].copy()  # group i has rank i
-    L = np.full(100, 5.0) - M / 100               # L_bar must not matter in evo-clonal
+    L = 2.0 * (99.0 - M)           # M + L = 198 - M ranks the groups the other way round
     algorithm.tell(M, L)
     children = algorithm.ask()[:, 0]
-    assert member_set(children) <= member_set(groups[:60, 0])
+    assert np.array_equal(children[0], groups[0, 0])               # the elite: highest M_bar
+    assert member_set(children) <= member_set(groups[:60, 0])     # F_bar would pick 40..99
 
 
 def test_clonal_selection_is_proportional_to_fitness_among_the_best():
@@ -102,15 +106,23 @@ def test_clonal_selection_is_proportional_to_fitness_among_the_best():
     assert from_3 / 99 == pytest.approx(0.75, abs=0.12)
 
 
-def test_clonal_rank_proportional_selection_gives_every_one_of_the_best_a_chance():
-    algorithm = make_algorithm(config("clonal", selection="rank_proportional", **FROZEN))
-    groups = algorithm.ask()
-    M = np.zeros(100)
-    M[3] = 3.0
-    algorithm.tell(M, np.zeros(100))
-    children = algorithm.ask()[1:, 0]
-    assert np.all(children == groups[3, 0], axis=1).sum() < 20
-    assert member_set(children) <= member_set(groups[:, 0])
+def test_clonal_rank_proportional_selection_weights_the_best_60_by_linear_rank():
+    """M_bar nearly flat but strictly decreasing (group i has rank i): fitness-proportional
+    selection would be almost uniform over the best 60 (mean rank 29.5); linear ranking (weight
+    60 - i) gives mean rank sum i (60 - i) / 1830 = 19.67 (sd of one pick 14.2; 5 x 99 picks:
+    sd of the mean 0.64)."""
+    positions = []
+    for seed in range(5):
+        algorithm = make_algorithm(config("clonal", selection="rank_proportional", seed=seed,
+                                          **FROZEN))
+        groups = algorithm.ask()
+        M = 3.0 - np.arange(100) * 1e-4
+        algorithm.tell(M, np.zeros(100))
+        children = algorithm.ask()[1:, 0]
+        assert member_set(children) <= member_set(groups[:60, 0])   # only the best 60
+        lookup = {groups[i, 0].tobytes(): i for i in range(100)}
+        positions += [lookup[child.tobytes()] for child in children]
+    assert np.mean(positions) == pytest.approx(35990 / 1830, abs=2.5)
 
 
 def test_clonal_offspring_use_crossover_and_mutation():
@@ -195,18 +207,21 @@ def test_multi_best_groups_are_the_two_ends_of_the_front():
 
 
 def test_multi_group_selection_prefers_low_rank():
-    algorithm = make_algorithm(config("multi", **FROZEN))
-    parents = algorithm.ask()
-    M = np.zeros(60)
-    M[:2] = [5.0, 4.0]
-    L = np.zeros(60)
-    L[:2] = [1.0, 2.0]  # groups 0 and 1 form front 0; every other group is dominated
-    algorithm.tell(M, L)
-    offspring = algorithm.ask()
-    front = member_set(parents[:2])
-    from_front = sum(row.tobytes() in front for row in offspring.reshape(-1, 103))
-    # a front-0 group wins every tournament it is in: P(one of two in a pair) ~ 0.066
-    assert from_front / 300 == pytest.approx(1 - (58 / 60) * (57 / 59), abs=0.04)
+    """20 of 60 groups form front 0, the other 40 are dominated. A binary tournament (two
+    distinct groups) picks a front-0 group unless both are dominated:
+    1 - (40/60)(39/59) = 0.559; uniform selection would give 1/3. 3 seeds x 300 picks: sd of
+    the fraction 0.017."""
+    from_front = 0
+    for seed in range(3):
+        algorithm = make_algorithm(config("multi", seed=seed, **FROZEN))
+        parents = algorithm.ask()
+        M, L = np.zeros(60), np.zeros(60)
+        M[:20], L[:20] = np.linspace(1.0, 5.0, 20), np.linspace(5.0, 1.0, 20)
+        algorithm.tell(M, L)
+        offspring = algorithm.ask()
+        front = member_set(parents[:20])
+        from_front += sum(row.tobytes() in front for row in offspring.reshape(-1, 103))
+    assert from_front / 900 == pytest.approx(1 - (40 / 60) * (39 / 59), abs=0.05)
 
 
 # --- state and reproducibility ----------------------------------------------------------------
