@@ -163,11 +163,121 @@ def test_smoke_study_runs_every_test_of_every_run(smoke):
         groups = np.load(folder / "best_groups.npz")["groups"]
         assert len(homo) == len({g.tobytes() for g in groups.reshape(-1, 103)})
         assert all(r["qualifies"] == "1" for r in homo)
-        assert summary["most_plastic"]["homogeneous_M_bar"] == pytest.approx(
-            max(summary["most_plastic"]["homogeneous_M_bar_of_robots"]))
         traj = rows(folder / "trajectory.csv")
         assert {r["kind"] for r in traj} == ({"best_M", "best_L"} if condition == "multi"
                                              else {"best_M"})
+
+
+def held_out(cfg, groups, seed, generation=0, stream=None):
+    """A direct evaluation on the held-out t-sequences, written out here: 2 ABA then 2 BAB (the
+    smoke config's sequences_per_type = 2), post-evaluation stream, the run's seed, draw
+    generation 0, common random numbers on."""
+    from taskalloc_ros.core.evaluate import evaluate_groups
+    from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
+
+    assert cfg["postevaluation"]["sequences_per_type"] == 2
+    crn = cfg.with_overrides({"evaluation": {"common_random_numbers": True}})
+    return evaluate_groups(np.asarray(groups), crn, run_seed=seed, generation=generation,
+                           stream=STREAM_POSTEVALUATION if stream is None else stream,
+                           sequences=["ABA", "ABA", "BAB", "BAB"], engine="batch")
+
+
+def per_trial(rows_, column):
+    """m_ev of CSV rows in (sequence, trial) order, as an (S, V) array."""
+    rows_ = sorted(rows_, key=lambda r: (int(r["sequence"]), int(r["trial"])))
+    return np.array([float(r[column]) for r in rows_]).reshape(4, 3)
+
+
+@pytest.mark.parametrize("condition", CONDITIONS)
+def test_postevaluation_numbers_equal_a_direct_evaluation_on_the_held_out_stream(smoke, condition):
+    """Every post-evaluated number of the smoke runs (best-group, homogeneous, replacement and
+    scalability tests) against a direct `evaluate_groups(..., stream=post-evaluation)` of the
+    groups rebuilt here from the best group and its most plastic agent (the agent whose clonal
+    group scores the highest M_bar, found here by evaluating each robot's clones)."""
+    from taskalloc_ros.core.randomness import STREAM_EVOLUTION
+
+    for seed in (1, 2):
+        run = smoke / condition / f"seed_{seed}"
+        post = run / "postevaluation"
+        cfg = load_config(run / "config.yaml")
+        summary = json.loads((post / "summary.json").read_text())
+        # best-group test: every distinct archived group, and the best one
+        data = np.load(post / "best_groups.npz")
+        direct = held_out(cfg, data["groups"], seed)
+        np.testing.assert_allclose(data["M_bar"], direct.M_bar, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(data["L_bar"], direct.L_bar, rtol=0, atol=1e-12)
+        for r in rows(post / "best_groups.csv"):
+            assert float(r["M_bar"]) == pytest.approx(direct.M_bar[int(r["group"])], abs=1e-12)
+        best = int(np.lexsort((-direct.L_bar, -direct.M_bar))[0])
+        best_group = np.load(post / "best_group.npy")
+        assert np.array_equal(best_group, data["groups"][best])
+        assert summary["best_group"]["M_bar"] == pytest.approx(direct.M_bar.max(), abs=1e-12)
+        # the held-out stream is the one used: the evolution stream gives other numbers
+        other = held_out(cfg, data["groups"], seed, stream=STREAM_EVOLUTION)
+        assert not np.array_equal(other.m_ev, direct.m_ev)
+        # most plastic agent: each robot of the best group cloned x5, evaluated directly
+        clones = np.repeat(best_group[:, None, :], 5, axis=1)
+        homogeneous = held_out(cfg, clones, seed).M_bar
+        target = int(np.argmax(homogeneous))
+        assert summary["most_plastic"]["robot"] == target
+        if condition != "clonal":
+            assert summary["most_plastic"]["homogeneous_M_bar_of_robots"] == pytest.approx(
+                list(homogeneous), abs=1e-12)
+            agents = np.load(post / "homogeneous_agents.npy")
+            agent_scores = held_out(cfg, np.repeat(agents[:, None, :], 5, axis=1), seed)
+            homo = rows(post / "homogeneous.csv")
+            assert [float(r["M_bar"]) for r in homo] == pytest.approx(
+                list(agent_scores.M_bar), abs=1e-12)
+            assert [float(r["L_bar"]) for r in homo] == pytest.approx(
+                list(agent_scores.L_bar), abs=1e-12)
+            # replacement test: each hybrid rebuilt here
+            replacement = rows(post / "replacement.csv")
+            for label in {r["replaced"] for r in replacement}:
+                hybrid = best_group.copy()
+                for robot in ([] if label == "none" else map(int, label.split("+"))):
+                    hybrid[robot] = best_group[target]
+                want = held_out(cfg, hybrid[None], seed).m_ev[0]
+                got = per_trial([r for r in replacement if r["replaced"] == label], "m_ev")
+                np.testing.assert_allclose(got, want, rtol=0, atol=1e-12, err_msg=label)
+        else:
+            assert not (post / "replacement.csv").exists()
+        # scalability test: the best group plus 0..6 clones of the target
+        scalability = rows(post / "scalability.csv")
+        for size in range(5, 12):
+            mine = [r for r in scalability if int(r["size"]) == size]
+            generation = int(mine[0]["draw_generation"])
+            if generation > 0:                 # the first held-out set could not place them
+                with pytest.raises(ValueError, match="cannot place"):
+                    held_out(cfg, np.zeros((1, size, 103)) + 0.5, seed)
+            grown = np.vstack([best_group, np.repeat(best_group[target][None], size - 5, 0)])
+            want = held_out(cfg, grown[None], seed, generation=generation).m_ev[0]
+            np.testing.assert_allclose(per_trial(mine, "m_ev"), want, rtol=0, atol=1e-12,
+                                       err_msg=f"size {size}")
+
+
+def test_held_out_draws_are_disjoint_from_every_draw_evolution_makes():
+    """Post-evaluation draws (stream 1, generation 0, 80 t-sequences) against evolution's
+    (stream 0, generations 0..199, the 4 t-sequences of each): no trial shares its nest
+    radius, its red light or its first noise sample with any evolution trial."""
+    from taskalloc_ros.core.randomness import (STREAM_EVOLUTION, STREAM_POSTEVALUATION,
+                                               draw_trial, trial_rng)
+
+    cfg = load_config(overrides={"sensors": {"ir_noise": 0.05}, "robot": {"motor_noise": 0.1}})
+
+    def keys(stream, generations, sequences):
+        out = set()
+        for g in generations:
+            for s in range(sequences):
+                for v in range(3):
+                    d = draw_trial(trial_rng(3, stream, g, s, v), cfg, 5)
+                    out |= {("nest", d.nest_radius), ("light", d.light_x, d.light_y),
+                            ("ir", d.ir_noise[0, 0, 0]), ("motor", d.motor_noise[0, 0, 0])}
+        return out
+
+    held = keys(STREAM_POSTEVALUATION, [0], 80)
+    evolution = keys(STREAM_EVOLUTION, range(200), 4)
+    assert len(held) == 4 * 240 and len(evolution) == 4 * 2400    # all distinct within each
+    assert held.isdisjoint(evolution)
 
 
 def test_report_table1_matches_the_post_evaluation_files(smoke):
