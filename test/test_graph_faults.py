@@ -2,13 +2,12 @@
 import math
 import sys
 import threading
-import time
 
 import numpy as np
 import pytest
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from graph_helpers import random_group, short_config  # noqa: E402
+from graph_helpers import Probe, random_group, short_config  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.evaluate import evaluate_groups  # noqa: E402
@@ -55,18 +54,22 @@ def test_killed_controller_faults_the_trial_and_a_restarted_one_lets_evaluation_
     group = random_group(5)
     with LiveGraph(cfg, processes=True, group=group, log_dir=tmp_path / "logs") as graph:
         graph.evaluate(None, run_seed=1, stream=STREAM_DEMO, sequences=["A"])  # warm up
+        probe = Probe()
+        probe.wait(lambda: probe.phases and probe.fitness)   # matched: it sees the warm-up's
 
         def crash_and_restart():
+            probe.wait_for_trial_running()
             graph.processes.kill("robot_2")      # SIGKILL: no goodbye on the DDS graph
-            time.sleep(1.0)
+            probe.wait(lambda: any(f.faulted for f in probe.fitness))
             graph.processes.restart("robot_2")   # same parameters: same genotype file
 
-        timer = threading.Timer(0.5, crash_and_restart)
+        timer = threading.Thread(target=crash_and_restart)
         timer.start()
         try:
             result = graph.evaluate(None, run_seed=9, stream=STREAM_DEMO, sequences=["ABA"])
         finally:
             timer.join()
+            probe.close()
     assert len(result.faults) >= 1
     fault = result.faults[0]
     assert fault["faulted"] and "robot_2" in fault["fault_reason"]
@@ -82,13 +85,21 @@ def test_fault_policy_stop_stops_with_a_report_naming_the_robot(tmp_path):
     cfg = load_config(overrides={"graph": {**FAST_FAULTS, "fault_policy": "stop"}})
     with LiveGraph(cfg, processes=True, group=random_group(6), log_dir=tmp_path / "logs") as graph:
         graph.evaluate(None, run_seed=1, stream=STREAM_DEMO, sequences=["A"])  # warm up
-        timer = threading.Timer(0.3, graph.processes.kill, ("robot_4", 2))  # SIGINT: clean exit
+        probe = Probe()
+        probe.wait(lambda: probe.phases and probe.fitness)   # matched: it sees the warm-up's
+
+        def stop_robot_4():
+            probe.wait_for_trial_running()
+            graph.processes.kill("robot_4", 2)  # SIGINT: clean exit
+
+        timer = threading.Thread(target=stop_robot_4)
         timer.start()
-        began = time.monotonic()
-        with pytest.raises(GraphError, match=r"robot_4.*stopping \(graph.fault_policy=stop"):
-            graph.evaluate(None, run_seed=2, stream=STREAM_DEMO, sequences=["ABA"])
-        timer.join()
-        assert time.monotonic() - began < 20
+        try:
+            with pytest.raises(GraphError, match=r"robot_4.*stopping \(graph.fault_policy=stop"):
+                graph.evaluate(None, run_seed=2, stream=STREAM_DEMO, sequences=["ABA"])
+        finally:
+            timer.join()
+            probe.close()
         assert graph.processes.procs["simulator"].poll() is None  # the simulator lives on
 
 

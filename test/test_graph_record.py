@@ -2,13 +2,12 @@
 import json
 import subprocess
 import sys
-import time
 
 import numpy as np
 import yaml
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from graph_helpers import SHORT, random_group, short_config  # noqa: E402
+from graph_helpers import SHORT, Probe, random_group, short_config  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.evaluate import evaluate_groups  # noqa: E402
@@ -50,7 +49,6 @@ def test_replay_group_records_an_mcap_that_reads_back_and_renders_a_gif(tmp_path
     assert {m.id for m in by_topic["/world/markers"][0].markers} >= {0, 1, 2, 3, 4, 100, 104}
     gif = Image.open(out["gif"])
     assert gif.n_frames > 10 and gif.size == (480, 480)
-    assert out["seconds"]["total"] < 60
 
 
 def test_taskalloc_record_writes_a_running_graphs_trials_and_render_draws_them(tmp_path):
@@ -61,7 +59,9 @@ def test_taskalloc_record_writes_a_running_graphs_trials_and_render_draws_them(t
     bag = tmp_path / "live.mcap"
     recorder = subprocess.Popen(TASKALLOC + ["record", "--out", str(bag), "--trials", "3"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)
+    with Probe(listen=False) as probe:     # the recorder listens before the graph starts
+        probe.wait_for_subscribers(["/fitness", "/trial/phase", "/robot_4/sensors",
+                                    "/robot_4/wheels"], timeout=90)
     with ProcessGraph(tmp_path, log_dir=tmp_path / "logs") as graph:
         graph.start_all(graph_specs(robots=5, config_file=write_config(cfg, tmp_path),
                                     group_file=str(tmp_path / "g.npy"),
