@@ -37,9 +37,9 @@ PYTHON_DEPENDENCIES = {
     'mcap-ros2-support': None,
 }
 EXTRAS = {
-    # pytest runs the suite; ruff and import-linter are the guard rails (`make lint`,
-    # test/test_guard_rails.py): no rosdep keys, pip only.
-    'test': ['pytest', 'ruff', 'import-linter'],
+    # pytest runs the suite (hypothesis: its property tests); ruff and import-linter are the
+    # guard rails (`make lint`, test/test_guard_rails.py): no rosdep keys, pip only.
+    'test': ['pytest', 'hypothesis', 'ruff', 'import-linter'],
     'ray': ['ray[default]'],
 }
 
