@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 import numba
@@ -273,10 +274,50 @@ def run_jobs_compiled(networks, envs, draw_of_job, nest_radius, light, phase2, s
 numba.config.CACHE_DIR = _previous_cache_dir
 
 
+COMPILE_MESSAGE = "compiling the batch engine, once, about 40 s (cached in {where})"
+
+
+def cache_is_cold(dispatcher=None) -> bool:
+    """Return whether calling the engine now compiles it (no usable entry in numba's cache).
+
+    Cold: nothing compiled or loaded in this process yet, and numba's index file of
+    `run_jobs_compiled` (`*.nbi` under `cache_dir()`) is missing, written by another numba
+    version, stale (its source stamp differs) or holds no entry for this function's bytecode
+    and this machine's target.
+    """
+    dispatcher = dispatcher or run_jobs_compiled
+    if dispatcher.signatures:
+        return False
+    cache = getattr(dispatcher, "_cache", None)
+    try:
+        overloads = cache._cache_file._load_index()
+        codegen = dispatcher.targetctx.codegen()
+        return not any(cache._index_key(key[0], codegen) == key for key in overloads)
+    except Exception:  # noqa: BLE001 - numba internals moved: say nothing rather than fail
+        return False
+
+
+def announce_compile(log=None) -> bool:
+    """Say on stderr (or through log) that the engine is about to compile, if it is; return
+    whether it did."""
+    if not cache_is_cold():
+        return False
+    message = COMPILE_MESSAGE.format(where=cache_dir())
+    if log is None:
+        print(message, file=sys.stderr, flush=True)
+    else:
+        log(message)
+    return True
+
+
 def run_jobs(networks, envs, draw_of_job, nest_radius, light, phase2, start_poses, ir_noise,
              motor_noise, p, axes, table, meta, ntable, ncounts, out_float, out_int, out_robot,
              slots: int) -> None:
-    """Run every (group, sequence) job, one share per thread in use, `slots` jobs side by side."""
+    """Run every (group, sequence) job, one share per thread in use, `slots` jobs side by side.
+
+    The first call with a cold cache compiles the engine (30-45 s) and says so on stderr.
+    """
+    announce_compile()
     n_jobs = networks.shape[0] * envs.shape[0]
     workers = max(1, min(numba.get_num_threads(), n_jobs))
     previous = numba.set_parallel_chunksize(1)
