@@ -50,6 +50,18 @@ def test_replay_group_records_an_mcap_that_reads_back_and_renders_a_gif(tmp_path
     assert {m.id for m in by_topic["/world/markers"][0].markers} >= {0, 1, 2, 3, 4, 100, 104}
     gif = Image.open(out["gif"])
     assert gif.n_frames > 10 and gif.size == (480, 480)
+    # every frame says who counts as forager / patroller so far; a trial's last frame says
+    # what the simulator scored
+    from taskalloc_ros.graph.render import frame_title, frames_from_mcap
+
+    frames = frames_from_mcap(out["mcap"])
+    assert all(f.roles is not None for f in frames)
+    for f, r in zip(fitness, ref.records(0)):
+        last = [fr for fr in frames if fr.trial[2] == f.trial_index][-1]
+        assert last.roles == (tuple(i for i, t in enumerate(r.task) if t == "F"),
+                              tuple(i for i, t in enumerate(r.task) if t == "P"))
+    assert all(f.roles == ((), ()) for f in frames if f.phase == 1)
+    assert "Env A" in frame_title(frames[0]) and "phase 1" in frame_title(frames[0])
     assert out["seconds"]["total"] < 60
 
 

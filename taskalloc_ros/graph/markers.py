@@ -31,11 +31,42 @@ def _color(m, r, g, b, a=1.0):
     m.color.r, m.color.g, m.color.b, m.color.a = float(r), float(g), float(b), float(a)
 
 
+def ids_text(ids) -> str:
+    """Return robot ids as '0,2' ('-' for none)."""
+    return ",".join(str(int(r)) for r in ids) or "-"
+
+
+def roles_so_far(trial) -> tuple[list[int], list[int], list[int]]:
+    """Return (foragers, patrollers, frozen) of a core Trial after its steps so far.
+
+    Forager: has done task F (more than `visit_steps` consecutive Phase-2 steps at the red
+    light). Patroller: inside the nest at every Phase-2 step so far (none before Phase 2).
+    Frozen robots are listed apart and are neither. Once the trial is over this is its outcome
+    (Phase-2 steps an early end cut off count as out of the nest, as in the scoring).
+    """
+    p = trial.model.params
+    phase2 = int(trial.draws.phase2_steps)
+    counted = phase2 if trial.done else min(max(trial.step - p.phase1_steps, 0), phase2)
+    frozen = [r for r in range(trial.robots) if trial.frozen[r]]
+    foragers = [r for r in range(trial.robots) if trial.visited[r] and not trial.frozen[r]]
+    patrollers = [r for r in range(trial.robots) if counted > 0 and not trial.frozen[r]
+                  and int(trial.phase2_in_nest[r]) == counted]
+    return foragers, patrollers, frozen
+
+
 def status_label(group: int, sequence: int, trial_index: int, environment: str, phase: int,
-                 step: int) -> str:
-    """Return the status text shown above the arena (and parsed back by the renderer)."""
-    return (f"group {group} sequence {sequence} trial {trial_index} | Env {environment} | "
+                 step: int, roles: tuple | None = None) -> str:
+    """Return the status text shown above the arena (and parsed back by the renderer).
+
+    roles: (foragers, patrollers, frozen) robot ids so far (`roles_so_far`), appended as
+    `| F 0,2 | P 1,3,4 | frozen -`.
+    """
+    text = (f"group {group} sequence {sequence} trial {trial_index} | Env {environment} | "
             f"phase {phase} | step {step}")
+    if roles is not None:
+        foragers, patrollers, frozen = roles
+        text += f" | F {ids_text(foragers)} | P {ids_text(patrollers)} | frozen {ids_text(frozen)}"
+    return text
 
 
 def world_markers(trial, stamp, body_radius_cm: float, arena_limit_cm: float,
@@ -90,7 +121,7 @@ def world_markers(trial, stamp, body_radius_cm: float, arena_limit_cm: float,
 def trial_markers(trial, spec, stamp, body_radius_cm: float, arena_limit_cm: float):
     """Return world_markers of a running trial, labelled with its spec (a TrialSpec)."""
     label = status_label(spec.group_index, spec.sequence_index, spec.trial_index,
-                         spec.environment, trial.phase, trial.step)
+                         spec.environment, trial.phase, trial.step, roles_so_far(trial))
     return world_markers(trial, stamp, body_radius_cm, arena_limit_cm, label)
 
 

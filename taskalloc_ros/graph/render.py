@@ -13,10 +13,15 @@ from pathlib import Path
 import numpy as np
 
 from .markers import (CM, GREEN_ID, LABEL_ID, LIMIT_ID, NEST_ID, RED_ID, poses_from_markers,
-                      status_label)
+                      roles_so_far, status_label)
 
 LABEL_RE = re.compile(
-    r"group (\d+) sequence (\d+) trial (\d+) \| Env (\w) \| phase (\d) \| step (\d+)")
+    r"group (\d+) sequence (\d+) trial (\d+) \| Env (\w) \| phase (\d) \| step (\d+)"
+    r"(?: \| F ([\d,-]+) \| P ([\d,-]+))?")
+
+
+def _ids(text: str | None) -> tuple:
+    return () if not text or text == "-" else tuple(int(r) for r in text.split(","))
 
 
 @dataclass
@@ -34,6 +39,7 @@ class Frame:
     limit: tuple            # arena limit circle: centre (x, y) and radius, cm
     poses: np.ndarray       # (R, 3): x, y (cm), heading
     frozen: np.ndarray = field(default=None)  # (R,) bool
+    roles: tuple | None = None  # (foragers, patrollers) so far (markers.roles_so_far), or None
 
 
 def frames_from_mcap(path: str | Path) -> list[Frame]:
@@ -46,7 +52,8 @@ def frames_from_mcap(path: str | Path) -> list[Frame]:
         label = LABEL_RE.search(by_id[LABEL_ID].text) if LABEL_ID in by_id else None
         if label is None or NEST_ID not in by_id:
             continue
-        group, seq, trial, env, phase, step = label.groups()
+        group, seq, trial, env, phase, step, foragers, patrollers = label.groups()
+        roles = None if foragers is None else (_ids(foragers), _ids(patrollers))
         limit = by_id[LIMIT_ID].points
         xs, ys = [p.x / CM for p in limit], [p.y / CM for p in limit]
         centre = (float(np.mean(xs[:-1])), float(np.mean(ys[:-1])))
@@ -58,7 +65,7 @@ def frames_from_mcap(path: str | Path) -> list[Frame]:
             by_id[GREEN_ID].color.a > 0.5, red.color.a > 0.5,
             (centre[0], centre[1], math.hypot(xs[0] - centre[0], ys[0] - centre[1])),
             np.array([robots[r][:3] for r in sorted(robots)]),
-            np.array([robots[r][3] for r in sorted(robots)])))
+            np.array([robots[r][3] for r in sorted(robots)]), roles))
     return frames
 
 
@@ -89,13 +96,37 @@ def frames_from_evaluation(group, cfg, *, run_seed: int, stream: int, sequence: 
                 frames.append(Frame((0, sequence_index, v), env, trial.phase, trial.step,
                                     d.nest_radius, (d.light_x, d.light_y), green, red,
                                     (d.light_x / 2, d.light_y / 2, limit_r), trial.poses.copy(),
-                                    trial.frozen.copy()))
+                                    trial.frozen.copy(), tuple(roles_so_far(trial)[:2])))
             if trial.done:
                 break
             raw = trial.read_sensors()
             trial.advance([c.act(raw[r]) for r, c in enumerate(controllers)])
         previous, poses = trial.record(sequence_index, v), trial.poses.copy()
     return frames
+
+
+ENV_TASKS = {"A": "majority should forage", "B": "minority should forage"}
+
+
+def roles_line(f: Frame) -> str:
+    """Return the title's second line: who counts as forager / patroller so far."""
+    if f.roles is None:
+        return ""
+    foragers, patrollers = (", ".join(map(str, ids)) or "none" for ids in f.roles)
+    if f.phase == 1:
+        return "Phase 1: no roles yet (they are decided in Phase 2)"
+    if f.phase == 2:
+        return f"foragers so far: {foragers} | still patrolling: {patrollers}"
+    return f"foragers: {foragers} | patrollers: {patrollers}"
+
+
+def frame_title(f: Frame) -> str:
+    """Return a frame's title: environment, phase, step, and the roles so far."""
+    g, s, v = f.trial
+    first = (f"Env {f.environment} ({ENV_TASKS.get(f.environment, '')}) | phase {f.phase} | "
+             f"step {f.step} | seq {s} trial {v}")
+    second = roles_line(f)
+    return f"{first}\n{second}" if second else first
 
 
 def render_gif(frames: list[Frame], out: str | Path, *, fps: int = 15, every: int = 1,
@@ -113,7 +144,7 @@ def render_gif(frames: list[Frame], out: str | Path, *, fps: int = 15, every: in
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig = plt.figure(figsize=(size_px / 100, size_px / 100), dpi=100)
-    ax = fig.add_axes([0.02, 0.02, 0.96, 0.9])
+    ax = fig.add_axes([0.02, 0.02, 0.96, 0.87])
     images, history = [], {}
     shown = frames[::every]
     if frames[-1] is not shown[-1]:
@@ -142,9 +173,9 @@ def render_gif(frames: list[Frame], out: str | Path, *, fps: int = 15, every: in
                                 zorder=4))
             ax.plot([x, x + 2 * body_radius_cm * math.cos(h)],
                     [y, y + 2 * body_radius_cm * math.sin(h)], "k-", lw=1, zorder=5)
-        g, s, v = f.trial
-        ax.set_title(f"sequence {s} trial {v}   Env {f.environment}   phase {f.phase}   "
-                     f"step {f.step}", fontsize=9)
+            ax.text(x + 1.6 * body_radius_cm, y + 1.6 * body_radius_cm, str(r), fontsize=7,
+                    color=f"C{r}", zorder=6, fontweight="bold")
+        ax.set_title(frame_title(f), fontsize=8)
         fig.canvas.draw()
         images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]).convert(
             "P", palette=Image.ADAPTIVE, colors=64))
@@ -154,4 +185,5 @@ def render_gif(frames: list[Frame], out: str | Path, *, fps: int = 15, every: in
     return out
 
 
-__all__ = ["Frame", "frames_from_mcap", "frames_from_evaluation", "render_gif", "status_label"]
+__all__ = ["Frame", "frames_from_mcap", "frames_from_evaluation", "frame_title", "render_gif",
+           "status_label"]
