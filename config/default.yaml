@@ -338,6 +338,10 @@ postevaluation:
     description: "[open point] Figures 6-7 show, per condition, the run whose best group scores M_bar above this fraction of 7 and whose most plastic agent is the most plastic (else the best group)."
     min: 0.0
     max: 1.0
+  reference_seed:
+    default: 1
+    description: "Run seed of the held-out trials (post-evaluation stream, draw generation 0) on which the report's reference points (stay-home, rule-based controller, shipped groups) are all evaluated."
+    min: 0
   homogeneous_best_shown:
     default: 2000
     description: Figure 4 shows the best this many homogeneous groups of each condition (all runs pooled), as the paper's best 2000.

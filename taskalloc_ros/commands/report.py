@@ -18,6 +18,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the verb's options."""
     parser.add_argument("study", metavar="STUDY_DIR", help="a post-evaluated study folder")
     parser.add_argument("--out", metavar="DIR", help="report folder (default: STUDY_DIR/report)")
+    parser.add_argument("--shipped", metavar="DIR",
+                        help="shipped groups of the reference-points table (default: the "
+                             "repository's examples/groups/)")
+    parser.add_argument("--no-reference", action="store_true",
+                        help="leave out the reference-points table (stay-home, rule-based, "
+                             "shipped groups, optimum)")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -28,7 +34,9 @@ def main(args: argparse.Namespace) -> int:
         print(f"taskalloc report: error: {args.study}: no such folder", file=sys.stderr)
         return 2
     try:
-        info = write_report(args.study, args.out)
+        info = write_report(args.study, args.out, reference=not args.no_reference,
+                            shipped_folder=args.shipped,
+                            log=lambda m: print(m, file=sys.stderr, flush=True))
     except (ConfigError, RunError) as error:
         print(f"taskalloc report: error: {error}", file=sys.stderr)
         return 2
@@ -41,6 +49,11 @@ def main(args: argparse.Namespace) -> int:
                   f"mean {row['mean']:.2f}  s.d. {row['sd']:.2f}   "
                   f"(paper {row['paper_median']:.2f}"
                   f" / {row['paper_mean']:.2f} / {row['paper_sd']:.2f})")
+    if info["reference_points"]:
+        from taskalloc_ros.postevaluation.reference import reference_text
+
+        print(f"reference points ({info['reference_trials']}):")
+        print("\n".join(reference_text(info["reference_points"])))
     if info["missing"]:
         print(f"taskalloc report: runs without post-evaluation left out: "
               f"{', '.join(info['missing'])}", file=sys.stderr)

@@ -10,6 +10,8 @@
     fig5_trajectories.png     M_bar and L_bar of the best group(s) of each generation
     fig6_replacement.png      replacement test box plots (Env A white, Env B grey)
     fig7_scalability.png      scalability test box plots, group sizes 5..11
+    reference_points.csv/.md  stay-home, the rule-based controller, the shipped groups
+                              (examples/groups/) and the optimum on the same held-out trials
     report.md                 all of the above with the study's settings and run times
 """
 
@@ -523,9 +525,39 @@ def runs_markdown(study: Study) -> str:
     return "\n".join(lines) + "\n"
 
 
+def reference_section(study: Study, out: Path, shipped_folder, say) -> tuple[list, str, str]:
+    """Evaluate the reference points (cached in out); return (rows, Markdown, trials text)."""
+    from taskalloc_ros.postevaluation.reference import (REFERENCE_COLUMNS, Trials,
+                                                        reference_csv_rows, reference_markdown,
+                                                        reference_points)
+    from taskalloc_ros.postevaluation.shipped import ShipError, load_shipped
+
+    post = study.cfg["postevaluation"]
+    trials = Trials(run_seed=int(post["reference_seed"]),
+                    sequences_per_type=int(post["sequences_per_type"]))
+    problem = ""
+    try:
+        shipped = load_shipped(shipped_folder)
+    except ShipError as error:
+        shipped, problem = [], f"\nShipped groups left out: {error}\n"
+        say(f"reference points: shipped groups left out: {error}")
+    rows = reference_points(shipped, trials, models=[("the study's model", study.cfg)],
+                            cache=out / "reference_cache.json", log=say)
+    write_atomic(out / "reference_points.csv",
+                 csv_bytes(REFERENCE_COLUMNS, reference_csv_rows(rows)))
+    text = reference_markdown(rows, trials) + problem
+    write_atomic(out / "reference_points.md", text.encode("utf-8"))
+    return rows, text, trials.describe()
+
+
 def write_report(study_dir: str | Path, out: str | Path | None = None, *,
-                 extra_sections: Iterable[tuple[str, str]] = (), log=None) -> dict:
-    """Write the report of a post-evaluated study into `out` (default: <study>/report)."""
+                 extra_sections: Iterable[tuple[str, str]] = (), log=None,
+                 reference: bool = True, shipped_folder: str | Path | None = None) -> dict:
+    """Write the report of a post-evaluated study into `out` (default: <study>/report).
+
+    reference: also evaluate the reference points (stay-home, rule-based controller, the
+    shipped groups of `shipped_folder`, default examples/groups/, and the optimum).
+    """
     began = time.perf_counter()
     study = load_study(study_dir)
     out = Path(out) if out is not None else study.folder / "report"
@@ -546,6 +578,9 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
     fig6 = figure6(study, out / FIGURES[3])
     fig7 = figure7(study, out / FIGURES[4])
     say(f"figures: {', '.join(FIGURES)}")
+    ref_rows, ref_text, ref_trials = ([], "", "")
+    if reference:
+        ref_rows, ref_text, ref_trials = reference_section(study, out, shipped_folder, say)
 
     fig4_parts = []
     for c in ("single", "multi"):
@@ -576,6 +611,13 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
         "Median, mean and sample standard deviation (ddof = 1) of the post-evaluated M̄ of each "
         "run's best group (the archived group with the highest post-evaluated M̄).\n\n",
         table1_markdown(t1),
+    ]
+    if reference:
+        md += ["\n## Reference points\n\n",
+               "Where evolved groups stand: a group that stays in the nest (wheels always 0), "
+               "the hand-written rule-based controller (`graph/rules.py`, role auto), the "
+               "shipped groups (`examples/groups/`) and the optimum.\n\n", ref_text]
+    md += [
         "\n## Wilcoxon rank-sum tests\n\n",
         "Two-sided, on the best groups' M̄: `scipy.stats.ranksums` (normal approximation, the "
         "test the paper names) and the exact Mann–Whitney U p-value "
@@ -612,6 +654,7 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
         md += [f"\n## {title}\n\n", text.rstrip() + "\n"]
     write_atomic(out / "report.md", "".join(md).encode("utf-8"))
     info = {"out": str(out), "table1": t1, "wilcoxon": tests, "figures": list(FIGURES),
+            "reference_points": ref_rows, "reference_trials": ref_trials,
             "seconds": round(time.perf_counter() - began, 2), "runs": len(study.runs),
             "missing": study.missing}
     write_atomic(out / "report.json", (json.dumps(info, indent=2, default=str) + "\n").encode())
