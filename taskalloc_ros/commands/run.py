@@ -11,7 +11,8 @@ from taskalloc_ros.evolution.run import RunError
 
 NAME = "run"
 HELP = ("The main job: evolve all three conditions with config/quick.yaml (batch engine), "
-        "post-evaluate, replay the best group through the live ROS 2 graph, write the report.")
+        "post-evaluate, replay a shipped group (examples/groups/) through the live ROS 2 graph "
+        "on ABA and BAB, write the report with its reference points.")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -22,8 +23,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="config overlay on top of config/quick.yaml; repeat to apply several")
     parser.add_argument("--workers", type=int, metavar="N",
                         help="runs evolved / post-evaluated at once (default: one per core)")
-    parser.add_argument("--replay-sequences", default="ABA", metavar="SEQ[,SEQ]",
-                        help="t-sequences of the ROS 2 replay (default: ABA)")
+    parser.add_argument("--replay-sequences", default="ABA,BAB", metavar="SEQ[,SEQ]",
+                        help="t-sequences of the ROS 2 replay (default: ABA,BAB)")
+    parser.add_argument("--replay-group", metavar="NAME",
+                        help="the shipped group to replay: a name in examples/groups/ or the "
+                             "path of its .yaml (default: the best evo-aclonal-single group)")
+    parser.add_argument("--shipped", metavar="DIR",
+                        help="folder of shipped groups (default: the repository's "
+                             "examples/groups/)")
     parser.add_argument("--no-replay", action="store_true", help="skip the ROS 2 replay")
 
 
@@ -42,7 +49,8 @@ def main(args: argparse.Namespace) -> int:
     try:
         sequences = check_sequences(args.replay_sequences.split(","))
         return run_main_job(args.out, overlays=args.config, workers=args.workers,
-                            replay=not args.no_replay, replay_sequences=sequences)
+                            replay=not args.no_replay, replay_sequences=sequences,
+                            replay_group=args.replay_group, shipped_folder=args.shipped)
     except (ConfigError, RunError, ValueError) as error:
         print(f"taskalloc run: error: {error}", file=sys.stderr)
         return 2

@@ -173,8 +173,8 @@ def render_gif(frames: list[Frame], out: str | Path, *, fps: int = 15, every: in
                                 zorder=4))
             ax.plot([x, x + 2 * body_radius_cm * math.cos(h)],
                     [y, y + 2 * body_radius_cm * math.sin(h)], "k-", lw=1, zorder=5)
-            ax.text(x + 1.6 * body_radius_cm, y + 1.6 * body_radius_cm, str(r), fontsize=7,
-                    color=f"C{r}", zorder=6, fontweight="bold")
+            ax.text(x, y, str(r), fontsize=6, color="white", zorder=6, fontweight="bold",
+                    ha="center", va="center")
         ax.set_title(frame_title(f), fontsize=8)
         fig.canvas.draw()
         images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]).convert(

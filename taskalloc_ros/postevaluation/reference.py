@@ -5,7 +5,8 @@ draw generation 0, `sequences_per_type` ABA then as many BAB, common random numb
 (the world/robot/sensors/ctrnn/trial sections a group is evaluated with):
 
     stay-home      every robot's wheels are always 0: the whole group stays in the nest (M_bar 3:
-                   2 in Env A, 4 in Env B)
+                   2 in Env A, 4 in Env B; a little less where a robot left outside the next
+                   trial's smaller nest counts no nest steps)
     rule-based     graph/rules.py's hand-written forager/patroller, role 'auto' (reads the
                    environment from the nest floor; robots 0..2 forage in A, 0..1 in B)
     shipped groups each group of examples/groups/ evaluated with its own model
