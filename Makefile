@@ -21,7 +21,8 @@ MSG_BUILD   := build/taskalloc_msgs
 MSG_FILES   := $(MSG_SRC)/CMakeLists.txt $(MSG_SRC)/package.xml \
                $(wildcard $(MSG_SRC)/msg/*.msg $(MSG_SRC)/srv/*.srv $(MSG_SRC)/action/*.action)
 
-MAIN_JOB    ?= $(VENV)/bin/taskalloc run
+REPLAY_GROUP ?=
+MAIN_JOB    ?= $(VENV)/bin/taskalloc run $(if $(REPLAY_GROUP),--replay-group $(REPLAY_GROUP))
 BENCH_JOB   ?= $(VENV)/bin/taskalloc bench
 PYTEST_ARGS ?= -q
 
