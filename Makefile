@@ -29,6 +29,7 @@ PYTEST_ARGS ?= -q
 # test/conftest.py also picks a ROS_DOMAIN_ID of its own for each test run).
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 export FASTDDS_DEFAULT_PROFILES_FILE ?= $(CURDIR)/config/fastdds_localhost.xml
+export FASTRTPS_DEFAULT_PROFILES_FILE ?= $(FASTDDS_DEFAULT_PROFILES_FILE)
 
 .PHONY: setup prereqs test run bench clean
 

@@ -5,9 +5,11 @@ does). It only sets variables that are not set already:
 
 - ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``: nodes discover only nodes on this machine
   (ROS 2's default, SUBNET, announces on the network).
-- ``FASTDDS_DEFAULT_PROFILES_FILE``: the project's Fast DDS profile
-  (``config/fastdds_localhost.xml``) with fast initial announcements, which removes the
-  occasional ~2.6 s discovery delay.
+- ``FASTRTPS_DEFAULT_PROFILES_FILE`` (the name Fast DDS 2.x, Jazzy's, reads) and
+  ``FASTDDS_DEFAULT_PROFILES_FILE`` (Fast DDS 3.x): the project's Fast DDS profile
+  (``config/fastdds_localhost.xml``): fast initial announcements, which remove the
+  occasional ~2.6 s discovery delay, and a 0.8 s participant lease, so that a node killed
+  without a word leaves the graph within a second.
 
 This module must not import rclpy.
 """
@@ -16,6 +18,8 @@ from pathlib import Path
 
 PACKAGE = "taskalloc_ros"
 PROFILE_NAME = "fastdds_localhost.xml"
+# Fast DDS 2.x (ROS 2 Jazzy) reads the first name, Fast DDS 3.x the second.
+PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
 
 
 def fastdds_profile_path():
@@ -49,8 +53,10 @@ def apply_defaults(environ=None):
     applied = {}
     if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = applied["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    if not env.get("FASTDDS_DEFAULT_PROFILES_FILE"):
-        profile = fastdds_profile_path()
-        if profile is not None:
-            env["FASTDDS_DEFAULT_PROFILES_FILE"] = applied["FASTDDS_DEFAULT_PROFILES_FILE"] = str(profile)
+    given = next((env[name] for name in PROFILE_VARIABLES if env.get(name)), None)
+    profile = given or fastdds_profile_path()
+    if profile is not None:
+        for name in PROFILE_VARIABLES:  # one profile under both names
+            if not env.get(name):
+                env[name] = applied[name] = str(profile)
     return applied

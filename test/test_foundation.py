@@ -120,11 +120,14 @@ def test_ros_env_confines_to_localhost_and_points_at_fastdds_profile():
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
     profile = Path(env["FASTDDS_DEFAULT_PROFILES_FILE"])
     assert profile.is_file() and profile.name == "fastdds_localhost.xml"
-    # values already set are kept
+    # Fast DDS 2.14 (Jazzy) reads FASTRTPS_DEFAULT_PROFILES_FILE only
+    assert env["FASTRTPS_DEFAULT_PROFILES_FILE"] == str(profile)
+    # values already set are kept (and one given profile is passed on under both names)
     env = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET", "FASTDDS_DEFAULT_PROFILES_FILE": "/x.xml"}
-    assert ros_env.apply_defaults(env) == {}
+    assert ros_env.apply_defaults(env) == {"FASTRTPS_DEFAULT_PROFILES_FILE": "/x.xml"}
     assert env == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET",
-                   "FASTDDS_DEFAULT_PROFILES_FILE": "/x.xml"}
+                   "FASTDDS_DEFAULT_PROFILES_FILE": "/x.xml",
+                   "FASTRTPS_DEFAULT_PROFILES_FILE": "/x.xml"}
 
 
 def test_fastdds_profile_has_fast_announcements():
@@ -135,7 +138,10 @@ def test_fastdds_profile_has_fast_announcements():
     disc = part.find("d:rtps/d:builtin/d:discovery_config", ns)
     assert disc.findtext("d:initialAnnouncements/d:count", namespaces=ns) == "20"
     assert disc.findtext("d:initialAnnouncements/d:period/d:nanosec", namespaces=ns) == "50000000"
-    assert disc.findtext("d:leaseAnnouncement/d:nanosec", namespaces=ns) == "250000000"
+    assert disc.findtext("d:leaseAnnouncement/d:nanosec", namespaces=ns) == "200000000"
+    # a participant that dies without a word leaves the graph within 0.8 s
+    assert disc.findtext("d:leaseDuration/d:sec", namespaces=ns) == "0"
+    assert disc.findtext("d:leaseDuration/d:nanosec", namespaces=ns) == "800000000"
 
 
 # ---------------------------------------------------------------------------- packaging
