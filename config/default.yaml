@@ -377,6 +377,13 @@ graph:
     default: 10
     description: With the batch evaluator, replay the best group through the live graph every this many generations (0 = never).
     min: 0
+  respawn:
+    default: true
+    description: "`taskalloc launch` (and the graph evaluate_groups_graph starts) starts a node again when its process dies (controller, simulator; the manager when killed by a signal, resuming its run)."
+  respawn_delay_s:
+    default: 1.0
+    description: Wait this long after a node's process died before starting it again.
+    min: 0.0
   discovery_timeout_s:
     default: 30.0
     description: How long nodes wait for their peers (controllers, simulator) to appear.

@@ -4,8 +4,8 @@
   FASTDDS_DEFAULT_PROFILES_FILE; set by the Makefile and by taskalloc_ros.ros_env).
   Faster participant announcements so that nodes started at the same time discover each
   other in ~0.1 s: without it discovery sometimes takes ~2.6 s.
-  A short lease (0.8 s, announced every 0.2 s): a participant that dies without a word
-  (SIGKILL) leaves the graph within 0.8 s, so that its publishers and services disappear and
+  A short lease (0.6 s, announced every 0.15 s): a participant that dies without a word
+  (SIGKILL) leaves the graph within 0.6 s, so that its publishers and services disappear and
   the simulator and the manager notice a dead node within a second (Fast DDS's default lease
   is 20 s).
   Confinement to this machine comes from ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST.
@@ -18,11 +18,11 @@
           <discovery_config>
             <leaseDuration>
               <sec>0</sec>
-              <nanosec>800000000</nanosec>
+              <nanosec>600000000</nanosec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>
-              <nanosec>200000000</nanosec>
+              <nanosec>150000000</nanosec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>20</count>

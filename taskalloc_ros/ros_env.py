@@ -8,7 +8,7 @@ does). It only sets variables that are not set already:
 - ``FASTRTPS_DEFAULT_PROFILES_FILE`` (the name Fast DDS 2.x, Jazzy's, reads) and
   ``FASTDDS_DEFAULT_PROFILES_FILE`` (Fast DDS 3.x): the project's Fast DDS profile
   (``config/fastdds_localhost.xml``): fast initial announcements, which remove the
-  occasional ~2.6 s discovery delay, and a 0.8 s participant lease, so that a node killed
+  occasional ~2.6 s discovery delay, and a 0.6 s participant lease, so that a node killed
   without a word leaves the graph within a second.
 
 This module must not import rclpy.

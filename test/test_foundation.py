@@ -138,10 +138,10 @@ def test_fastdds_profile_has_fast_announcements():
     disc = part.find("d:rtps/d:builtin/d:discovery_config", ns)
     assert disc.findtext("d:initialAnnouncements/d:count", namespaces=ns) == "20"
     assert disc.findtext("d:initialAnnouncements/d:period/d:nanosec", namespaces=ns) == "50000000"
-    assert disc.findtext("d:leaseAnnouncement/d:nanosec", namespaces=ns) == "200000000"
-    # a participant that dies without a word leaves the graph within 0.8 s
+    assert disc.findtext("d:leaseAnnouncement/d:nanosec", namespaces=ns) == "150000000"
+    # a participant that dies without a word leaves the graph within 0.6 s
     assert disc.findtext("d:leaseDuration/d:sec", namespaces=ns) == "0"
-    assert disc.findtext("d:leaseDuration/d:nanosec", namespaces=ns) == "800000000"
+    assert disc.findtext("d:leaseDuration/d:nanosec", namespaces=ns) == "600000000"
 
 
 # ---------------------------------------------------------------------------- packaging

@@ -1,8 +1,15 @@
 """Faults: dead or restarted controllers, bad wheel commands, refused genotypes."""
+import json
 import math
+import os
+import random
+import re
+import signal
+import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,7 +19,7 @@ from graph_helpers import random_group, short_config  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.evaluate import evaluate_groups  # noqa: E402
-from taskalloc_ros.core.randomness import STREAM_DEMO  # noqa: E402
+from taskalloc_ros.core.randomness import STREAM_DEMO, STREAM_EVOLUTION  # noqa: E402
 from taskalloc_ros.graph.lockstep import Answer, Lockstep  # noqa: E402
 
 FAST_FAULTS = {"step_timeout_s": 0.5, "max_stalled_steps": 3, "resend_after_s": 0.1,
@@ -47,32 +54,132 @@ def test_lockstep_counts_unattached_robots_as_stalled_without_waiting():
     assert lock.complete and list(lock.stalled_steps) == [0, 1]
 
 
-def test_killed_controller_faults_the_trial_and_a_restarted_one_lets_evaluation_go_on(tmp_path):
-    from taskalloc_ros.graph.evaluator import LiveGraph
+class Killer(threading.Thread):
+    """Kill the planned nodes one after the other, each at a random moment after a trial began.
 
-    cfg = load_config(overrides={"graph": FAST_FAULTS, "trial": {
-        "steps": 300, "phase1_steps": 40, "phase2_steps_range": [150, 170]}})
-    group = random_group(5)
-    with LiveGraph(cfg, processes=True, group=group, log_dir=tmp_path / "logs") as graph:
-        graph.evaluate(None, run_seed=1, stream=STREAM_DEMO, sequences=["A"])  # warm up
+    Each kill waits until the previous victim was respawned and a trial started after that
+    (so the graph was whole again), then for a seeded random delay; it stops early once
+    `done` is set. Waits are on events, with a generous overall timeout.
+    """
 
-        def crash_and_restart():
-            graph.processes.kill("robot_2")      # SIGKILL: no goodbye on the DDS graph
-            time.sleep(1.0)
-            graph.processes.restart("robot_2")   # same parameters: same genotype file
+    def __init__(self, processes, plan, began, done, timeout_s=240.0):
+        super().__init__(daemon=True)
+        self.processes, self.plan, self.began, self.done = processes, plan, began, done
+        self.timeout_s, self.kills, self.error = timeout_s, [], None
 
-        timer = threading.Timer(0.5, crash_and_restart)
-        timer.start()
+    def respawned(self, label, after_pid):
+        return any(e["event"] == "respawned" and e["node"] == label and e["pid"] != after_pid
+                   for e in list(self.processes.events))
+
+    def run(self):
         try:
-            result = graph.evaluate(None, run_seed=9, stream=STREAM_DEMO, sequences=["ABA"])
+            deadline = time.monotonic() + self.timeout_s
+            previous = None
+            for victim, delay in self.plan:
+                while previous and not self.respawned(*previous) and not self.done.is_set():
+                    assert time.monotonic() < deadline, f"{previous[0]} was not respawned"
+                    time.sleep(0.05)
+                self.began.clear()
+                while not self.began.wait(0.1) and not self.done.is_set():
+                    assert time.monotonic() < deadline, "no trial began"
+                if self.done.wait(delay):
+                    return
+                pid = self.processes.kill(victim)
+                self.kills.append({"node": victim, "pid": pid, "delay_s": round(delay, 3),
+                                   "time": time.time()})
+                previous = (victim, pid)
+        except Exception as error:  # reported by the test
+            self.error = error
+
+
+def log_time(line):
+    """Return the wall-clock time of an rclpy log line ('[INFO] [1797355553.405] [...]: ...')."""
+    match = re.search(r"\[(\d+\.\d+)\]", line)
+    return float(match.group(1)) if match else None
+
+
+def test_killed_controllers_and_simulator_are_respawned_and_the_evaluation_is_exact(capfd):
+    """Three controller kills and one simulator kill (SIGKILL, seeded random moments) during a
+    4-sequence evaluation of a CTRNN group: every node comes back, every faulted sequence is
+    run again with the genotypes sent again, and the result is the batch engine's."""
+    from taskalloc_ros.graph.evaluator import LiveGraph
+    from taskalloc_ros.graph import qos
+    from taskalloc_msgs.msg import TrialPhase
+    import rclpy
+
+    cfg = load_config(overrides={
+        "graph": {"respawn": True, "respawn_delay_s": 0.2, "max_retries": 8},
+        "trial": {"steps": 300, "phase1_steps": 40, "phase2_steps_range": [150, 170]}})
+    sequences = list(cfg["evaluation"]["sequences"])
+    assert len(sequences) == 4
+    group = random_group(7)
+    chooser = random.Random(15)
+    victims = [f"robot_{chooser.randrange(5)}" for _ in range(3)] + ["simulator"]
+    chooser.shuffle(victims)
+    plan = [(victim, chooser.uniform(0.0, 0.8)) for victim in victims]
+    began, done = threading.Event(), threading.Event()
+    with LiveGraph(cfg, processes=True, private=True) as graph:
+        watcher = rclpy.create_node("fault_watcher", context=graph.context)
+        watcher.create_subscription(TrialPhase, "/trial/phase",
+                                    lambda m: m.phase and began.set(), qos.PHASE)
+        graph.executor.add_node(watcher)
+        killer = Killer(graph.processes, plan, began, done)
+        killer.start()
+        try:
+            result = graph.evaluate(group[None], run_seed=5, generation=2,
+                                    stream=STREAM_EVOLUTION, sequences=sequences)
         finally:
-            timer.join()
-    assert len(result.faults) >= 1
-    fault = result.faults[0]
-    assert fault["faulted"] and "robot_2" in fault["fault_reason"]
-    assert fault["stalled_steps"][2] >= 1 and fault["steps_run"] < 300
-    ref = evaluate_groups(group, cfg, run_seed=9, stream=STREAM_DEMO, sequences=["ABA"])
-    assert result.evaluation.records(0) == ref.records(0)  # the retried sequence is exact
+            done.set()
+            killer.join()
+            watcher.destroy_node()
+        events = list(graph.processes.events)
+    err = capfd.readouterr().err
+    assert killer.error is None, killer.error
+    ref = evaluate_groups(group, cfg, run_seed=5, generation=2, stream=STREAM_EVOLUTION,
+                          sequences=sequences)
+
+    # every planned kill happened, and every victim died and was respawned
+    assert [k["node"] for k in killer.kills] == victims
+    for kill in killer.kills:
+        assert {"node": kill["node"], "event": "died", "pid": kill["pid"],
+                "exit": "killed by SIGKILL"}.items() <= next(
+            e for e in events if e["pid"] == kill["pid"] and e["event"] == "died").items()
+        assert re.search(rf"{kill['node']} \(pid {kill['pid']}\) died \(killed by SIGKILL\); "
+                         r"respawning in 0.2 s", err)
+        assert re.search(rf"{kill['node']} respawned \(pid \d+, was {kill['pid']}\)", err)
+    # every fault is named in the log with its retry; each victim is named by a fault
+    retries = [line for line in err.splitlines() if "retrying the sequence" in line]
+    assert len(result.faults) >= len(victims) and len(retries) == len(result.faults)
+    for fault, line in zip(result.faults, retries):
+        assert fault["faulted"] and fault["fault_reason"] in line
+    reasons = [f["fault_reason"] for f in result.faults]
+    for victim in set(victims):
+        assert any(victim in reason for reason in reasons), (victim, reasons)
+    # ... and the result is exact
+    assert result.evaluation.records(0) == ref.records(0)
+    np.testing.assert_array_equal(result.evaluation.M_bar, ref.M_bar)
+    np.testing.assert_array_equal(result.evaluation.L_bar, ref.L_bar)
+    assert len(result.fitness) == 12 and not any(t["faulted"] for t in result.fitness)
+
+    print("\nkills (SIGKILL):")
+    for kill in killer.kills:
+        noticed = [log_time(line) for line in retries if log_time(line)
+                   and log_time(line) >= kill["time"]]
+        after = f", first retry logged {min(noticed) - kill['time']:.2f} s later" if noticed else ""
+        print(f"  {kill['node']} pid {kill['pid']}, {kill['delay_s']} s after a trial began{after}")
+    print("respawns:")
+    for e in events:
+        print(f"  {e['node']} {e['event']} pid {e['pid']} {e['exit']}")
+    print("faults and retries (manager log):")
+    for line in retries:
+        print("  " + line.split("]: ", 1)[-1])
+    print(f"M_bar graph {result.evaluation.M_bar[0]!r} batch {ref.M_bar[0]!r}; "
+          f"L_bar graph {result.evaluation.L_bar[0]!r} batch {ref.L_bar[0]!r}")
+    print("trial records (graph == batch):")
+    for got, want in zip(result.evaluation.records(0), ref.records(0)):
+        print(f"  seq {got.sequence_index} trial {got.trial_index} {got.environment}: "
+              f"M_ev {got.m_ev!r} U {got.u!r} P {got.p!r} steps {got.steps_run} "
+              f"tasks {''.join(t or '-' for t in got.task)} {'==' if got == want else '!='}")
 
 
 def test_fault_policy_stop_stops_with_a_report_naming_the_robot(tmp_path):
@@ -246,3 +353,99 @@ def test_simulator_services_refuse_bad_requests_and_run_robots_without_controlle
     finally:
         rclpy.try_shutdown(context=context)
         folder.cleanup()
+
+
+def launch_command(*args):
+    code = "import sys; from taskalloc_ros.cli import main; sys.exit(main())"
+    return [sys.executable, "-c", code, "launch", *map(str, args)]
+
+
+def child_pid(parent: int, module: str):
+    """Return the pid of `parent`'s child process running `module` (None if none)."""
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat", encoding="ascii", errors="replace") as f:
+                ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                cmdline = f.read().decode(errors="replace")
+        except (OSError, IndexError, ValueError):
+            continue
+        if ppid == parent and module in cmdline:
+            return int(entry)
+    return None
+
+
+def generations_logged(folder):
+    path = Path(folder) / "generations.csv"
+    return max(0, len(path.read_text().splitlines()) - 1) if path.exists() else 0
+
+
+def kill_manager_after(process, folder, generations, delay_s, timeout_s=240.0):
+    """SIGKILL the launch's manager once `generations` rows are logged (+ delay); return its pid."""
+    deadline = time.monotonic() + timeout_s
+    while generations_logged(folder) < generations:
+        assert process.poll() is None, process.communicate()[1]
+        assert time.monotonic() < deadline, "the run did not get on"
+        time.sleep(0.05)
+    time.sleep(delay_s)
+    pid = child_pid(process.pid, "taskalloc_ros.nodes.evolution_manager")
+    assert pid is not None, "no manager process"
+    os.kill(pid, signal.SIGKILL)
+    return pid
+
+
+def test_manager_killed_during_graph_evolution_then_resumed_writes_an_uninterrupted_runs_files(
+        tmp_path):
+    """`taskalloc launch --mode evolve --evaluator graph`: the manager SIGKILLed (respawn off),
+    the launch run again with --resume, its manager SIGKILLed again (respawned, resuming by
+    itself): the run folder ends byte-identical to an uninterrupted run's."""
+    from taskalloc_ros.evolution.run import run_evolution
+
+    overlay = tmp_path / "tiny.yaml"
+    overlay.write_text(
+        "evolution:\n  condition: clonal\n  groups_clonal: 4\n  truncation: 2\n"
+        "  archive_best_groups: 2\n  generations: 5\n  checkpoint_every: 1\n"
+        "  archive_last_generations: 2\n  evaluator: graph\n"
+        "evaluation:\n  sequences: [ABA, BAB]\n"
+        "trial:\n  steps: 60\n  phase1_steps: 10\n  phase2_steps_range: [20, 25]\n"
+        "  visit_steps: 5\n"
+        "graph:\n  respawn_delay_s: 0.2\n")
+    run, chooser = tmp_path / "run", random.Random(1515)
+    args = ["--mode", "evolve", "--evaluator", "graph", "--config", overlay, "--seed", 5,
+            "--out", run]
+
+    first = subprocess.Popen(launch_command(*args, "--no-respawn"), stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    killed = kill_manager_after(first, run, 1, chooser.uniform(0.0, 0.5))
+    _, err = first.communicate(timeout=120)
+    assert first.returncode == 128 + signal.SIGKILL, err
+    assert "evolution_manager killed by SIGKILL; stopping every node" in err
+    assert not (run / "summary.json").exists()
+
+    second = subprocess.Popen(launch_command(*args, "--resume"), stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True)
+    again = kill_manager_after(second, run, 3, chooser.uniform(0.0, 0.5))
+    out, err = second.communicate(timeout=240)
+    assert second.returncode == 0, err
+    assert re.search(rf"evolution_manager \(pid {again}\) died \(killed by SIGKILL\); "
+                     r"respawning in 0.2 s", err), err
+    assert re.search(rf"evolution_manager respawned \(pid \d+, was {again}\)", err), err
+    summary = json.loads(out.strip().splitlines()[-1])
+    assert summary["generations"] == 5
+
+    cfg = load_config(str(overlay), overrides={"evolution": {"seed": 5}})
+
+    def batch(groups, generation):  # an uninterrupted run: the batch engine, same seeds
+        ev = evaluate_groups(groups, cfg, run_seed=5, generation=generation,
+                             stream=STREAM_EVOLUTION)
+        return ev.M_bar, ev.L_bar
+
+    run_evolution(tmp_path / "reference", cfg, evaluator=batch)
+    for name in ("config.yaml", "generations.csv", "archive.csv", "best_groups.npy",
+                 "archive_groups.npy", "summary.json"):
+        assert (run / name).read_bytes() == (tmp_path / "reference" / name).read_bytes(), name
+    print(f"\nmanager pid {killed} killed after generation 1 (launch exit 137), relaunched with "
+          f"--resume; manager pid {again} killed after generation 3 and respawned; "
+          f"{summary['generations']} generations, run files identical to the uninterrupted run")

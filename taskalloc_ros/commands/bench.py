@@ -30,9 +30,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the genotypes and trials")
     parser.add_argument("--no-compile", action="store_true",
                         help="engine: skip measuring the first-run compile time")
+    parser.add_argument("--soak-seconds", type=float, default=None,
+                        help="graph: seconds of the soak (continuous evaluation in separate "
+                             "processes; default 600, 0: none)")
+    parser.add_argument("--short-soak", action="store_true", help="graph: a 120 s soak")
 
 
-def run_graph_benchmark(configs: list[str]) -> int:
+def run_graph_benchmark(configs: list[str], soak: list[str] | None = None) -> int:
     """Run taskalloc_ros.graph.bench:main() if that module exists; return its exit code."""
     try:
         module = importlib.import_module("taskalloc_ros.graph.bench")
@@ -43,7 +47,7 @@ def run_graph_benchmark(configs: list[str]) -> int:
               "skipped", file=sys.stderr)
         return 0
     try:
-        argv = [word for path in configs for word in ("--config", path)]
+        argv = [word for path in configs for word in ("--config", path)] + list(soak or [])
         return int(module.main(argv) or 0)
     except SystemExit as stop:
         return stop.code if isinstance(stop.code, int) else 1
@@ -70,5 +74,8 @@ def main(args: argparse.Namespace) -> int:
         print(json.dumps(bench.memory_benchmark(cfg, generations=args.generations,
                                                 seed=args.seed)), flush=True)
     if args.which in ("graph", "all"):
-        code = run_graph_benchmark(args.config)
+        soak = ["--short-soak"] if args.short_soak else []
+        if args.soak_seconds is not None:
+            soak += ["--soak-seconds", str(args.soak_seconds)]
+        code = run_graph_benchmark(args.config, soak)
     return code

@@ -40,6 +40,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="compose every node in this process, in one executor")
     parser.add_argument("--log-dir", default=None,
                         help="write each node's output to LOG_DIR/<node>.log (processes only)")
+    parser.add_argument("--no-respawn", action="store_true",
+                        help="do not start a node again when its process dies (default: "
+                             "graph.respawn, after graph.respawn_delay_s; the manager only when "
+                             "killed by a signal, resuming its run)")
+    parser.add_argument("--resume", action="store_true",
+                        help="evolve: continue the run in --out from its last checkpoint")
+    parser.add_argument("--result-file", default=None,
+                        help="evaluate: write M_bar, L_bar, every trial and every fault as JSON")
 
 
 def plan(args: argparse.Namespace):
@@ -63,6 +71,10 @@ def plan(args: argparse.Namespace):
             if not args.group:
                 raise ValueError("--controllers ctrnn --mode evaluate needs --group FILE.npy")
             group = load_group(args.group, robots)
+        if args.resume:
+            raise ValueError("--resume continues an evolutionary run: it needs --mode evolve")
+        if args.result_file:
+            manager["result_file"] = str(args.result_file)
     else:
         if args.controllers != "ctrnn":
             raise ValueError("--mode evolve swaps genotypes: it needs --controllers ctrnn")
@@ -70,6 +82,7 @@ def plan(args: argparse.Namespace):
             raise ValueError("--mode evolve needs --out FOLDER (the run folder)")
         manager["out"] = args.out
         manager["evaluator"] = args.evaluator or cfg["evolution"]["evaluator"]
+        manager["resume"] = bool(args.resume)
     return cfg, robots, group, manager
 
 
@@ -97,4 +110,6 @@ def main(args: argparse.Namespace) -> int:
         if args.controllers == "external":
             print(f"taskalloc launch: waiting for a controller on each of /robot_0/wheels .. "
                   f"/robot_{robots - 1}/wheels", file=sys.stderr, flush=True)
-        return launcher.run_launch(specs, folder=folder, log_dir=args.log_dir)
+        return launcher.run_launch(specs, folder=folder, log_dir=args.log_dir,
+                                   respawn=bool(cfg["graph"]["respawn"]) and not args.no_respawn,
+                                   respawn_delay_s=float(cfg["graph"]["respawn_delay_s"]))

@@ -1,8 +1,8 @@
 """evaluate_groups_graph: core.evaluate.evaluate_groups, but through the live ROS 2 graph.
 
 The first call starts a graph (simulator + one CTRNN controller per robot, as separate
-processes by default) and keeps it for later calls with the same config; it is stopped at
-exit (or with `close_graphs()`). Each group's genotypes are swapped in with set_genotype, the
+processes by default, respawned when they die: graph.respawn) and keeps it for later calls
+with the same config; it is stopped at exit (or with `close_graphs()`). Each group's genotypes are swapped in with set_genotype, the
 t-sequences run on the simulator, and the records come back on /fitness: they equal the
 batch engine's for the same seeds.
 """
@@ -55,7 +55,9 @@ class LiveGraph:
 
                 group_file = f"{self._tmp.name}/group.npy"
                 np.save(group_file, np.asarray(group, dtype=np.float64))
-            self.processes = launcher.ProcessGraph(self._tmp.name, log_dir=log_dir, env=env)
+            self.processes = launcher.ProcessGraph(
+                self._tmp.name, log_dir=log_dir, env=env, respawn=bool(cfg["graph"]["respawn"]),
+                respawn_delay_s=float(cfg["graph"]["respawn_delay_s"]))
             self.processes.start_all(launcher.graph_specs(
                 robots=self.robots, config_file=config_file, controllers=controllers,
                 group_file=group_file, simulator=simulator))

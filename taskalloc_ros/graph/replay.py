@@ -50,7 +50,7 @@ def replay_group(group, cfg: Config, *, run_seed: int, sequences=("ABA",), out_d
             spin_until(graph.executor, lambda: False, 0.5)
             result = graph.evaluate(group[None], run_seed=run_seed, generation=generation,
                                     stream=stream, sequences=list(sequences))
-            expected = len(result.fitness) + len(result.faults)
+            expected = len(result.fitness) + sum(f.get("published", True) for f in result.faults)
             spin_until(graph.executor, lambda: recorder.fitness >= expected, 5.0)
             spin_until(graph.executor, lambda: False, 0.3)  # the last messages
             recorder_node.destroy_node()

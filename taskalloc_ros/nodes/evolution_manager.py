@@ -39,6 +39,8 @@ class EvolutionManagerNode(Node):
                                       "evaluate: random stream (0 evolution, 1 post, 2 demo).",
                                       low=0)
         self.out = runtime.declare(self, "out", "", "evolve mode: the run folder.")
+        self.resume = runtime.declare(self, "resume", False,
+                                      "evolve mode: continue the run in `out` (or start it).")
         self.result_file = runtime.declare(self, "result_file", "",
                                            "evaluate mode: write the result here as JSON.")
         self.executor_kind = runtime.declare(self, "executor", cfg["graph"]["executor"],
@@ -68,14 +70,18 @@ class EvolutionManagerNode(Node):
         return 0
 
     def evolve(self, client) -> int:
-        from taskalloc_ros.evolution.run import run_evolution
+        from taskalloc_ros.evolution.run import RunError, run_evolution
         from taskalloc_ros.graph.evolve import batch_evaluator, graph_evaluator
 
         if not self.out:
             raise ValueError("mode=evolve needs the parameter out (the run folder)")
         cfg = self.cfg.with_overrides({"evolution": {"seed": self.seed}}, source="seed")
         make = graph_evaluator if self.evaluator == "graph" else batch_evaluator
-        summary = run_evolution(self.out, cfg, evaluator=make(client, cfg, self.progress.publish))
+        try:
+            summary = run_evolution(self.out, cfg, resume=self.resume,
+                                    evaluator=make(client, cfg, self.progress.publish))
+        except RunError as error:
+            raise ValueError(str(error)) from error
         print(json.dumps(summary, default=str), flush=True)
         return 0
 
