@@ -54,6 +54,22 @@ def test_lockstep_counts_unattached_robots_as_stalled_without_waiting():
     assert lock.complete and list(lock.stalled_steps) == [0, 1]
 
 
+def test_respawn_policy_manager_only_when_killed_and_then_resuming():
+    from taskalloc_ros.graph.launcher import exit_text, graph_specs, should_respawn
+
+    specs = {s.label: s for s in graph_specs(robots=2, config_file="c.yaml", manager={
+        "mode": "evolve", "out": "run", "resume": False})}
+    manager, sim = specs["evolution_manager"], specs["simulator"]
+    assert [should_respawn(sim, code) for code in (0, 1, -9)] == [True, True, True]
+    assert [should_respawn(manager, code) for code in (0, 1, 2, -9, -11)] == [
+        False, False, False, True, True]
+    assert manager.respawned().params["resume"] is True and manager.params["resume"] is False
+    assert specs["robot_1"].respawned().params == specs["robot_1"].params
+    evaluate = graph_specs(robots=1, config_file="c.yaml", manager={"mode": "evaluate"})[-1]
+    assert "resume" not in evaluate.respawned().params
+    assert exit_text(-9) == "killed by SIGKILL" and exit_text(1) == "exit code 1"
+
+
 class Killer(threading.Thread):
     """Kill the planned nodes one after the other, each at a random moment after a trial began.
 

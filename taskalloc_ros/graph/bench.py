@@ -5,8 +5,9 @@ and each controller in a process of its own (plus this process, the manager). Ea
 runs one warm-up trial, then times full trials of a random CTRNN group (5 robots).
 
 Then a soak: `--soak-seconds` (600; 120 with --short-soak) of continuous evaluation in separate
-processes, a new random group every ABA+BAB evaluation, reporting steps/s, faults, respawns
-and every node's resident memory (RSS) after the warm-up and at the end.
+processes, a new random group for every evaluation of one t-sequence (ABA, BAB, ABA, ...),
+reporting steps/s, faults, respawns and every node's resident memory (RSS) after the warm-up
+and at the end.
 """
 from __future__ import annotations
 
@@ -57,6 +58,9 @@ def node_memory(graph) -> dict:
 def soak(cfg, *, seconds: float, sequences=("ABA", "BAB"), seed: int = 0) -> dict:
     """Evaluate new random groups through the graph (separate processes) for `seconds`.
 
+    Each evaluation is one t-sequence (genotypes sent, controllers reset), cycling through
+    `sequences`; the soak ends after the evaluation during which `seconds` passed.
+
     Returns the soak's JSON record: steps/s over the whole soak, evaluations, faults (retried
     sequences), respawns, and {node: [RSS MiB after the warm-up, at the end]}.
     """
@@ -70,10 +74,11 @@ def soak(cfg, *, seconds: float, sequences=("ABA", "BAB"), seed: int = 0) -> dic
                        sequences=["A"])  # warm up
         first = node_memory(graph)
         began = time.perf_counter()
-        while time.perf_counter() - began < seconds:
+        while time.perf_counter() - began < seconds:  # one t-sequence per evaluation
+            sequence = sequences[evaluations % len(sequences)]
             result = graph.evaluate(rng.uniform(size=(1, robots, genes)), run_seed=seed,
                                     generation=evaluations, stream=STREAM_DEMO,
-                                    sequences=list(sequences))
+                                    sequences=[sequence])
             steps += int(result.evaluation.steps_run.sum())
             trials, faults = trials + len(result.fitness), faults + len(result.faults)
             evaluations += 1
