@@ -177,12 +177,17 @@ def test_killed_controllers_and_simulator_are_respawned_and_the_evaluation_is_ex
     np.testing.assert_array_equal(result.evaluation.L_bar, ref.L_bar)
     assert len(result.fitness) == 12 and not any(t["faulted"] for t in result.fitness)
 
+    def seconds_after(kill, lines):
+        times = [t for t in map(log_time, lines) if t and t >= kill["time"]]
+        return f"{min(times) - kill['time']:.2f} s" if times else "-"
+
+    simulator_faults = [line for line in err.splitlines() if "[simulator]: trial faulted" in line]
     print("\nkills (SIGKILL):")
     for kill in killer.kills:
-        noticed = [log_time(line) for line in retries if log_time(line)
-                   and log_time(line) >= kill["time"]]
-        after = f", first retry logged {min(noticed) - kill['time']:.2f} s later" if noticed else ""
-        print(f"  {kill['node']} pid {kill['pid']}, {kill['delay_s']} s after a trial began{after}")
+        print(f"  {kill['node']} pid {kill['pid']}, {kill['delay_s']} s after a trial began; "
+              f"simulator's fault log "
+              f"{seconds_after(kill, [x for x in simulator_faults if kill['node'] in x])} later, "
+              f"manager's retry log {seconds_after(kill, retries)} later")
     print("respawns:")
     for e in events:
         print(f"  {e['node']} {e['event']} pid {e['pid']} {e['exit']}")
