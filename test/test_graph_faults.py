@@ -23,7 +23,7 @@ from taskalloc_ros.core.randomness import STREAM_DEMO, STREAM_EVOLUTION  # noqa:
 from taskalloc_ros.graph.lockstep import Answer, Lockstep  # noqa: E402
 
 FAST_FAULTS = {"step_timeout_s": 0.5, "max_stalled_steps": 3, "resend_after_s": 0.1,
-               "discovery_timeout_s": 20.0}
+               "discovery_timeout_s": 60.0}  # (nodes can take > 20 s to start at load 15)
 
 
 def test_lockstep_rejects_stale_and_nonfinite_clamps_out_of_range_and_counts_stalls():
@@ -182,11 +182,14 @@ def test_killed_controllers_and_simulator_are_respawned_and_the_evaluation_is_ex
         return f"{min(times) - kill['time']:.2f} s" if times else "-"
 
     simulator_faults = [line for line in err.splitlines() if "[simulator]: trial faulted" in line]
+
+    def own_faults(kill):  # the simulator's fault lines naming the killed controller
+        return [x for x in simulator_faults if kill["node"] != "simulator" and kill["node"] in x]
+
     print("\nkills (SIGKILL):")
     for kill in killer.kills:
         print(f"  {kill['node']} pid {kill['pid']}, {kill['delay_s']} s after a trial began; "
-              f"simulator's fault log "
-              f"{seconds_after(kill, [x for x in simulator_faults if kill['node'] in x])} later, "
+              f"simulator's fault log {seconds_after(kill, own_faults(kill))} later, "
               f"manager's retry log {seconds_after(kill, retries)} later")
     print("respawns:")
     for e in events:
