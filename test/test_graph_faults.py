@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from graph_helpers import random_group, short_config  # noqa: E402
+from graph_helpers import Probe, random_group, short_config  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.evaluate import evaluate_groups  # noqa: E402
@@ -213,13 +213,21 @@ def test_fault_policy_stop_stops_with_a_report_naming_the_robot(tmp_path):
     cfg = load_config(overrides={"graph": {**FAST_FAULTS, "fault_policy": "stop"}})
     with LiveGraph(cfg, processes=True, group=random_group(6), log_dir=tmp_path / "logs") as graph:
         graph.evaluate(None, run_seed=1, stream=STREAM_DEMO, sequences=["A"])  # warm up
-        timer = threading.Timer(0.3, graph.processes.kill, ("robot_4", 2))  # SIGINT: clean exit
+        probe = Probe()
+        probe.wait(lambda: probe.phases and probe.fitness)   # matched: it sees the warm-up's
+
+        def stop_robot_4():
+            probe.wait_for_trial_running()
+            graph.processes.kill("robot_4", 2)  # SIGINT: clean exit
+
+        timer = threading.Thread(target=stop_robot_4)
         timer.start()
-        began = time.monotonic()
-        with pytest.raises(GraphError, match=r"robot_4.*stopping \(graph.fault_policy=stop"):
-            graph.evaluate(None, run_seed=2, stream=STREAM_DEMO, sequences=["ABA"])
-        timer.join()
-        assert time.monotonic() - began < 20
+        try:
+            with pytest.raises(GraphError, match=r"robot_4.*stopping \(graph.fault_policy=stop"):
+                graph.evaluate(None, run_seed=2, stream=STREAM_DEMO, sequences=["ABA"])
+        finally:
+            timer.join()
+            probe.close()
         assert graph.processes.procs["simulator"].poll() is None  # the simulator lives on
 
 

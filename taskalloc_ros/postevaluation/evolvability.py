@@ -33,7 +33,7 @@ import yaml
 
 from taskalloc_ros.core.config import Config, ConfigError, config_dir, load_config
 from taskalloc_ros.core.params import TASK_F, TASK_P
-from taskalloc_ros.evolution.algorithms import CONDITIONS
+from taskalloc_ros.evolution.algorithms import CONDITIONS, make_algorithm
 from taskalloc_ros.evolution.run import (GENERATIONS, RunError, load_results, run_evolution,
                                          write_atomic)
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
@@ -189,8 +189,16 @@ def best_M_bar_per_generation(folder: Path) -> np.ndarray:
 
 
 def running_median(values: np.ndarray, window: int) -> np.ndarray:
-    """Return the median of each value and the window - 1 before it (fewer at the start)."""
-    return np.array([np.median(values[max(0, i - window + 1):i + 1]) for i in range(len(values))])
+    """Return the median of each value and the window - 1 before it (fewer at the start).
+
+    Of an even count the lower middle value, so that one lucky generation never counts, not
+    even among the first few.
+    """
+    out = np.empty(len(values))
+    for i in range(len(values)):
+        part = np.sort(values[max(0, i - window + 1):i + 1])
+        out[i] = part[(len(part) - 1) // 2]
+    return out
 
 
 def first_reaching(values: np.ndarray, threshold: float) -> int | None:
@@ -296,6 +304,11 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     workers = max(1, min(workers or os.cpu_count() or 1, len(runs)))
     threads = threads or max(1, (os.cpu_count() or 1) // workers)
     configs = {run.name: run_config(experiment, run, threads) for run in runs}
+    for name, cfg in configs.items():   # sizes that do not fit: refused before anything runs
+        try:
+            make_algorithm(cfg)
+        except ConfigError as error:
+            raise ConfigError(f"{experiment.source}: run {name}: {error}") from None
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / EXPERIMENT, Path(experiment.source).read_bytes())
     results: dict[str, dict] = {}
@@ -350,7 +363,9 @@ def table_rows(experiment: Experiment, runs: list[ExperimentRun], results: Mappi
         if run.name not in results:
             continue
         final = results[run.name]["final"]
-        smooth = running_median(best_M_bar_per_generation(run.folder), experiment.running_median)
+        measured = results[run.name]["generations"]
+        smooth = running_median(best_M_bar_per_generation(run.folder)[:measured],
+                                experiment.running_median)
         row = {"variant": run.variant.name, "condition": run.condition, "seed": run.seed,
                "generations": results[run.name]["generations"]}
         for threshold in experiment.thresholds:
@@ -373,8 +388,8 @@ def write_report(experiment: Experiment, out: Path, runs: list[ExperimentRun],
     columns = list(rows[0]) if rows else list(TABLE_COLUMNS)
     lines = [",".join(columns)] + [",".join(str(r[c]) for c in columns) for r in rows]
     write_atomic(out / TABLE, ("\n".join(lines) + "\n").encode())
-    curves = {run.name: best_M_bar_per_generation(run.folder) for run in runs
-              if run.name in results}
+    curves = {run.name: best_M_bar_per_generation(run.folder)[:results[run.name]["generations"]]
+              for run in runs if run.name in results}
     traj = ["variant,condition,seed,generation,best_M_bar"]
     for run in runs:
         if run.name in curves:
@@ -382,17 +397,23 @@ def write_report(experiment: Experiment, out: Path, runs: list[ExperimentRun],
                      for g, v in enumerate(curves[run.name])]
     write_atomic(out / TRAJECTORIES, ("\n".join(traj) + "\n").encode())
     plot_trajectories(experiment, runs, curves, out / FIGURE)
+    lengths = sorted({len(c) for c in curves.values()})
+    if len(lengths) > 1:   # a screen of short runs beside long ones: also a zoom on the short
+        plot_trajectories(experiment, runs, curves, out / f"evolvability_first_{lengths[0]}.png",
+                          last=lengths[0])
 
 
 def plot_trajectories(experiment: Experiment, runs: list[ExperimentRun],
-                      curves: Mapping[str, np.ndarray], path: Path) -> None:
+                      curves: Mapping[str, np.ndarray], path: Path, last: int | None = None
+                      ) -> None:
     """Plot each run's running-median best M_bar per generation, one panel per condition."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    conditions = [c for c in experiment.conditions if any(r.condition == c for r in runs)]
+    conditions = [c for c in experiment.conditions
+                  if any(r.condition == c and r.name in curves for r in runs)]
     fig, axes = plt.subplots(1, max(1, len(conditions)), figsize=(5.5 * max(1, len(conditions)), 4.2),
                              squeeze=False, sharey=True)
     colours = {v.name: f"C{i % 10}" for i, v in enumerate(experiment.variants)}
@@ -401,14 +422,14 @@ def plot_trajectories(experiment: Experiment, runs: list[ExperimentRun],
         for run in runs:
             if run.condition != condition or run.name not in curves:
                 continue
-            smooth = running_median(curves[run.name], experiment.running_median)
+            smooth = running_median(curves[run.name], experiment.running_median)[:last]
             label = None if run.variant.name in labelled else run.variant.name
             labelled.add(run.variant.name)
             ax.plot(smooth, color=colours[run.variant.name], lw=1.2, label=label)
         for threshold in experiment.thresholds:
             ax.axhline(threshold, color="grey", lw=0.5, ls=":")
         ax.set_title(f"evo-{'clonal' if condition == 'clonal' else 'aclonal-' + condition}")
-        ax.set_xlabel("generation")
+        ax.set_xlabel("generation" if last is None else f"generation (first {last})")
         ax.set_ylim(1.5, 7.0)
         if labelled:
             ax.legend(fontsize=7, loc="lower right")
