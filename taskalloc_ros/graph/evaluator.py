@@ -2,9 +2,9 @@
 
 The first call starts a graph (simulator + one CTRNN controller per robot, as separate
 processes by default, respawned when they die: graph.respawn) and keeps it for later calls
-with the same config; it is stopped at exit (or with `close_graphs()`). Each group's genotypes are swapped in with set_genotype, the
-t-sequences run on the simulator, and the records come back on /fitness: they equal the
-batch engine's for the same seeds.
+with the same config; it is stopped at exit (or with `close_graphs()`). Each group's
+genotypes are swapped in with set_genotype, the t-sequences run on the simulator, and the
+records come back on /fitness: they equal the batch engine's for the same seeds.
 """
 from __future__ import annotations
 
