@@ -27,8 +27,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
-import numpy as np
-
 from taskalloc_ros.core.config import Config
 from taskalloc_ros.evolution.run import write_atomic
 from taskalloc_ros.postevaluation import selection as sel

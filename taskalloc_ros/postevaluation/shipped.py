@@ -8,8 +8,9 @@ Each shipped group is two files side by side:
                     config_hash   sha256 of the run's resolved config (`Config.fingerprint()`,
                                   the canonical JSON of every value), as recorded in `config`
                     config        the run's full resolved config (its config.yaml); re-evaluation
-                                  overlays it on the current defaults (common random numbers on), so a changed default cannot change the model, and a
-                                  key the current schema lacks is a clear error
+                                  overlays it on the current defaults (common random numbers
+                                  on), so a changed default cannot change the model, and a key
+                                  the current schema lacks is a clear error
                     non_default   the keys of `config` that differ from the defaults at ship
                                   time (for a reader: the model readings the group evolved under)
                     postevaluation  M_bar, L_bar, F_bar on the held-out stream (stream 1, the
