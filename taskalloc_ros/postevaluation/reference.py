@@ -82,20 +82,20 @@ def run_sequence_compiled(model, controllers: Sequence, sequence: str, draws: Se
 def evaluate_reference(name: str, cfg: Config, *, run_seed: int, stream: int,
                        sequences: list[str], generation: int = 0):
     """Evaluate one group of the named reference controllers; return a GroupEvaluation."""
-    from taskalloc_ros.core.evaluate import (_empty_outputs, _evaluation_from_arrays,
+    from taskalloc_ros.core.evaluate import (empty_outputs, evaluation_from_arrays,
                                              _fill_from_records, build_draws)
     from taskalloc_ros.core.model import Model
 
     robots = int(cfg["trial"]["robots"])
     model = Model.from_config(cfg)
     draws = build_draws(cfg, 1, robots, sequences, run_seed, generation, stream)
-    outputs = _empty_outputs(1, len(sequences), len(sequences[0]), robots)
+    outputs = empty_outputs(1, len(sequences), len(sequences[0]), robots)
     controllers = controllers_of(name, robots)
     for s, sequence in enumerate(sequences):
         records = run_sequence_compiled(model, controllers, sequence,
                                         draws.trials[draws.draw_of_job[0, s]], s)
         _fill_from_records(records, 0, s, outputs)
-    return _evaluation_from_arrays(sequences, *outputs, draws.phase2[draws.draw_of_job])
+    return evaluation_from_arrays(sequences, *outputs, draws.phase2[draws.draw_of_job])
 
 
 @dataclass

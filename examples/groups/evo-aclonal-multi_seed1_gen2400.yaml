@@ -1,43 +1,33 @@
 # A shipped group: written by `taskalloc ship`; see taskalloc_ros/postevaluation/shipped.py
-name: PROVISIONAL_evo-aclonal-single_seed3_gen23
-provisional: true
-note: stand-in from a 30-generation config/quick.yaml run (it sits on the stay-home plateau); to be replaced
-  by the long runs' groups
-condition: single
-condition_label: evo-aclonal-single
-seed: 3
-generation: 23
+name: evo-aclonal-multi_seed1_gen2400
+provisional: false
+note: new defaults, NSGA-II as published (parents keep their scores); allocates neither environment reliably
+condition: multi
+condition_label: evo-aclonal-multi
+seed: 1
+generation: 2400
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /tmp/i12_single3
-genotype_file: PROVISIONAL_evo-aclonal-single_seed3_gen23.npy
-genotype_sha256: 79adbfdee4223f4fa0c4093bf3293b6297a547fba0a54a732734aa9baaaa3060
-config_hash: de1b77ad712225402b3fed9d1da3e8789ed0f01bde1a3d519ddba64d0ede52dd
+source_run: /work/main/runs/evo/rank_until_frozen_gain8/multi/seed_1
+genotype_file: evo-aclonal-multi_seed1_gen2400.npy
+genotype_sha256: 18bac0f652b75bbc892b52f8ee8af715875e065f6498384fd2dad4c639f216c1
+config_hash: 399a65bd38930550c258cf870d923772d98da54f8f5f629f13946f2e4fab41a0
 postevaluation:
   stream: 1
-  run_seed: 3
+  run_seed: 1
   draw_generation: 0
   sequences_per_type: 40
   trials: 240
   engine: batch
   common_random_numbers: true
-  M_bar: 2.9713532395303437
-  L_bar: 0.0
-  F_bar: 2.9713532395303437
+  M_bar: 3.331366596613043
+  L_bar: 0.7701265432098765
+  F_bar: 4.101493139822919
 non_default:
-  evolution.archive_last_generations: 10
-  evolution.checkpoint_every: 5
-  evolution.condition: single
-  evolution.generations: 30
-  evolution.groups_clonal: 20
-  evolution.groups_multi: 12
-  evolution.groups_single: 20
-  evolution.seed: 3
-  evolution.truncation: 12
-  study.seeds:
-  - 1
-  - 2
+  engine.threads: 1
+  evolution.condition: multi
+  evolution.seed: 1
 # the run's resolved config: re-evaluation overlays it on config/default.yaml
 config:
   world:
@@ -54,6 +44,7 @@ config:
   sensors:
     ir_angles_deg: [17.0, 50.0, 90.0, 150.0, 210.0, 270.0, 310.0, 343.0]
     ir_range_cm: 5.0
+    ir_falloff: quadratic
     ir_aperture_deg: 60.0
     ir_table_file: ''
     ir_noise: 0.05
@@ -76,7 +67,7 @@ config:
     weight_range: [-4.0, 4.0]
     bias_range: [-4.0, 4.0]
     tau_exponent_range: [-1.0, 1.3]
-    gain_range: [1.0, 13.0]
+    gain_range: [1.0, 8.0]
   trial:
     cycle_s: 0.1
     steps: 900
@@ -88,23 +79,25 @@ config:
     collision_penalty_floor: 0.4
     nest_sectors: 6
     start_heading_half_range_deg: 36.0
+    start_heading_towards: nest_light
     start_radius_fraction: [0.2, 0.8]
     allocation_rule: majority_with_minority
-    frozen_robot_scores: nothing
+    frozen_robot_scores: until_frozen
     robots: 5
   evaluation:
     sequences: [ABA, BAB, ABA, BAB]
     common_random_numbers: true
-  evolution: {condition: single, seed: 3, generations: 30, genes: 103, groups_clonal: 20, groups_single: 20,
-    groups_multi: 12, elites: 1, truncation: 12, selection: fitness_proportional, crossover_probability: 0.3,
-    mutation_probability: 0.04, mutation_sigma: 0.1, checkpoint_every: 5, archive_last_generations: 10,
-    archive_best_groups: 5, evaluator: batch}
-  engine: {threads: 0, slots: 8}
+  evolution: {condition: multi, seed: 1, generations: 2500, genes: 103, groups_clonal: 100, groups_single: 100,
+    groups_multi: 60, elites: 1, truncation: 60, selection: rank_proportional, multi_parent_scores: keep,
+    crossover_probability: 0.3, mutation_probability: 0.04, mutation_sigma: 0.1, checkpoint_every: 10,
+    archive_last_generations: 1000, archive_best_groups: 5, evaluator: batch}
+  engine: {threads: 1, slots: 8}
   postevaluation: {sequences_per_type: 40, last_generations: 1000, homogeneous_threshold: 0.75, most_plastic_rule: homogeneous_m_bar,
     max_group_size: 11, trajectory_sequences_per_type: 40, trajectory_every: 1, showcase_threshold: 0.8,
     reference_seed: 1, homogeneous_best_shown: 2000, histogram_bin_percent: 5}
-  graph: {step_timeout_s: 2.0, fault_policy: retry, max_retries: 2, replay_every: 10, discovery_timeout_s: 30.0,
-    markers_every: 5, max_stalled_steps: 5, resend_after_s: 0.25, compiled: true, executor: events}
+  graph: {step_timeout_s: 2.0, fault_policy: retry, max_retries: 2, replay_every: 10, respawn: true, respawn_delay_s: 1.0,
+    discovery_timeout_s: 30.0, markers_every: 5, max_stalled_steps: 5, resend_after_s: 0.25, compiled: true,
+    executor: events}
   study:
     conditions: [clonal, single, multi]
-    seeds: [1, 2]
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]

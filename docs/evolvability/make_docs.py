@@ -1,0 +1,43 @@
+"""Copy the evolvability experiment's summaries from a run folder into docs/evolvability/.
+
+    python docs/evolvability/make_docs.py runs/evo
+
+Writes evolvability.csv (one row per run), trajectories.csv (best group's in-run M_bar, every
+5th generation), the figures, table.md (the CSV as a Markdown table) and final_groups.csv
+(what each run's final best group does: per robot, foraging rate in A and B, gain, beta_I,
+floor-neuron rates).
+"""
+
+import csv
+import json
+import shutil
+import sys
+from pathlib import Path
+
+here = Path(__file__).resolve().parent
+src = Path(sys.argv[1])
+shutil.copy(src / "evolvability.csv", here / "evolvability.csv")
+for png in src.glob("evolvability*.png"):
+    shutil.copy(png, here / png.name)
+with open(src / "trajectories.csv") as handle, open(here / "trajectories.csv", "w") as out:
+    rows = csv.reader(handle)
+    out.write(",".join(next(rows)) + "\n")
+    for row in rows:
+        if int(row[3]) % 5 == 0:
+            out.write(",".join(row) + "\n")
+rows = list(csv.DictReader(open(src / "evolvability.csv")))
+lines = ["| " + " | ".join(rows[0]) + " |", "|" + " --- |" * len(rows[0])]
+lines += ["| " + " | ".join(r.values()) + " |" for r in rows]
+(here / "table.md").write_text("\n".join(lines) + "\n")
+with open(here / "final_groups.csv", "w") as out:
+    out.write("variant,condition,seed,generation,robot,forages_A,forages_B,gain,beta_I,"
+              "floor_rate_outside,floor_rate_B,floor_rate_A\n")
+    for r in rows:
+        path = src / r["variant"] / r["condition"] / f"seed_{r['seed']}" / "evolvability.json"
+        final = json.loads(path.read_text())["final"]
+        for i, robot in enumerate(final.get("robots", [])):
+            out.write(f"{r['variant']},{r['condition']},{r['seed']},{final['generation']},{i},"
+                      f"{final['robot_forages_A'][i]:.3f},{final['robot_forages_B'][i]:.3f},"
+                      f"{robot['gain']},{robot['beta_I']},{robot['floor_rate_outside']},"
+                      f"{robot['floor_rate_B']},{robot['floor_rate_A']}\n")
+print(f"docs/evolvability: {len(rows)} runs")
