@@ -16,6 +16,7 @@ from taskalloc_ros.commands import compare as compare_command
 from taskalloc_ros.commands import evolve as evolve_command
 from taskalloc_ros.commands import status as status_command
 from taskalloc_ros.core.config import load_config
+from taskalloc_ros import storage
 from taskalloc_ros.evolution import run as run_module
 from taskalloc_ros.evolution.run import RunError, is_execution_key, run_evolution
 from taskalloc_ros.evolution.status import collect
@@ -222,6 +223,8 @@ def test_a_growth_killed_at_any_step_resumes_to_the_same_files(tmp_path, monkeyp
         return _real(plan, recorder)
 
     monkeypatch.setattr(run_module, target, dying)
+    if target == "fsync_dir":  # write_atomic's own folder fsync (taskalloc_ros.storage) counts too
+        monkeypatch.setattr(storage, "fsync_dir", dying)
     if not armed["on"]:
         monkeypatch.setattr(run_module, "finish", arm_at_finish)
     with pytest.raises(Crash):
