@@ -34,8 +34,8 @@ import yaml
 from taskalloc_ros.core.config import Config, ConfigError, config_dir, load_config
 from taskalloc_ros.core.params import TASK_F, TASK_P
 from taskalloc_ros.evolution.algorithms import CONDITIONS, make_algorithm
-from taskalloc_ros.evolution.run import (GENERATIONS, RunError, load_results, run_evolution,
-                                         write_atomic)
+from taskalloc_ros.evolution.run import GENERATIONS, RunError, load_results, run_evolution
+from taskalloc_ros.storage import write_atomic
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 
 EXPERIMENT = "experiment.yaml"
