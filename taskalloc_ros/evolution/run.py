@@ -269,7 +269,7 @@ class RunFolder:
         """Hold the folder's lock (released when the process ends); RunError if already held."""
         self.path.mkdir(parents=True, exist_ok=True)
         handle = open(self.path / LOCK, "a")
-        for _ in range(3):  # `taskalloc status` probes the lock for an instant
+        for _attempt in range(3):  # `taskalloc status` probes the lock for an instant
             try:
                 fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
                 return FolderLock(handle)
