@@ -383,3 +383,51 @@ def test_a_run_folder_in_use_by_another_process_is_refused(tmp_path):
     finally:
         holder.close()
     run_evolution(tmp_path, tiny_config(), evaluator=synthetic, resume=True)
+
+
+@pytest.mark.parametrize("condition", ["clonal", "single"])
+def test_result_files_hold_the_scores_a_direct_evaluation_gives(tmp_path, condition):
+    """generations.csv, archive.csv and load_results against a direct evaluate_groups of the
+    stored groups (evolution stream, the run's seed, each row's generation; common random numbers
+    pinned on, so a group's score does not depend on the others). clonal and single: a group's
+    scores are those of the generation it is listed in (multi keeps its parents' older scores)."""
+    pytest.importorskip("numba", reason="the batch engine needs numba")
+    import csv
+
+    from taskalloc_ros.core.evaluate import STREAM_EVOLUTION, evaluate_groups
+
+    cfg = tiny_config(condition, generations=3).with_overrides(
+        {"evaluation": {"sequences": ["ABA", "BAB"], "common_random_numbers": True}})
+    run_evolution(tmp_path, cfg)
+    with open(tmp_path / "generations.csv", newline="") as handle:
+        generations = list(csv.DictReader(handle))
+    with open(tmp_path / "archive.csv", newline="") as handle:
+        archive = list(csv.DictReader(handle))
+    best, archived = np.load(tmp_path / "best_groups.npy"), np.load(tmp_path / "archive_groups.npy")
+    loaded = load_results(tmp_path)
+    assert np.array_equal(loaded["best_groups"], best)
+    assert np.array_equal(loaded["archive_groups"], archived)
+
+    def direct(groups, generation):
+        result = evaluate_groups(groups, cfg, run_seed=3, generation=generation,
+                                 stream=STREAM_EVOLUTION)
+        return result.M_bar, result.L_bar
+
+    assert [int(r["generation"]) for r in generations] == [0, 1, 2]
+    for g, row in enumerate(generations):
+        M, L = direct(best[g][None], g)
+        assert float(row["best_M_bar"]) == M[0] and float(row["best_L_bar"]) == L[0]
+        assert float(row["best_F_bar"]) == M[0] + L[0]
+        assert int(row["evaluations"]) == 6 * (g + 1)
+        top = "max_M_bar" if condition == "clonal" else "max_F_bar"
+        assert float(row[top]) == float(row["best_M_bar" if condition == "clonal" else
+                                            "best_F_bar"])
+        assert float(row["mean_M_bar"]) <= float(row["max_M_bar"])
+    assert len(archive) == len(archived) == 3 * 3        # 3 best groups of each generation
+    for row in archive:
+        M, L = direct(archived[int(row["row"])][None], int(row["generation"]))
+        assert (float(row["M_bar"]), float(row["L_bar"])) == (M[0], L[0])
+        assert float(row["F_bar"]) == M[0] + L[0]
+    places = [[float(r["M_bar"] if condition == "clonal" else r["F_bar"]) for r in archive
+               if int(r["generation"]) == g] for g in range(3)]
+    assert all(p == sorted(p, reverse=True) for p in places)   # best first
