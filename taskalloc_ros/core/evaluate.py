@@ -21,7 +21,7 @@ from .model import Model
 from .params import (OUT_COLLISIONS, OUT_EARLY_END, OUT_FROZEN, OUT_M_EV, OUT_P, OUT_S1, OUT_S3,
                      OUT_STEPS_RUN, OUT_TASK, OUT_U, TASK_LETTERS)
 from .randomness import STREAM_EVOLUTION, TrialDraws, sequence_draws
-from .trial import ENVIRONMENTS, Controller, TrialRecord, run_sequence
+from .trial import ENVIRONMENTS, Controller, Trial, TrialRecord, run_sequence
 
 # The engines of `taskalloc evaluate --engine`; core.engines has every registered one (graph too).
 ENGINES = ("batch", "core")
@@ -184,8 +184,12 @@ def _fill_from_records(records: list[TrialRecord], g: int, s: int, outputs) -> N
 
 def evaluate_controllers(controller_groups: Sequence[Sequence[Controller]], cfg: Config, *,
                          run_seed: int, generation: int = 0, stream: int = STREAM_EVOLUTION,
-                         sequences: Sequence[str] | None = None) -> GroupEvaluation:
-    """Evaluate groups of arbitrary controller objects with the reference core."""
+                         sequences: Sequence[str] | None = None,
+                         trial_class: type = Trial) -> GroupEvaluation:
+    """Evaluate groups of arbitrary controller objects with the reference core.
+
+    trial_class: the core's `Trial`, or a subclass with compiled step functions.
+    """
     sequences = check_sequences(sequences or cfg["evaluation"]["sequences"])
     model = Model.from_config(cfg)
     robots = len(controller_groups[0])
@@ -194,7 +198,8 @@ def evaluate_controllers(controller_groups: Sequence[Sequence[Controller]], cfg:
     for g, controllers in enumerate(controller_groups):
         for s, sequence in enumerate(sequences):
             trials: list[TrialDraws] = draws.trials[draws.draw_of_job[g, s]]
-            _fill_from_records(run_sequence(model, controllers, sequence, trials, s), g, s, outputs)
+            records = run_sequence(model, controllers, sequence, trials, s, trial_class=trial_class)
+            _fill_from_records(records, g, s, outputs)
     phase2 = draws.phase2[draws.draw_of_job]
     return evaluation_from_arrays(sequences, *outputs, phase2)
 

@@ -237,8 +237,12 @@ def needs_repositioning(previous: TrialRecord | None) -> bool:
 
 
 def run_sequence(model: Model, controllers: Sequence[Controller], sequence: str,
-                 draws: Sequence[TrialDraws], sequence_index: int = 0) -> list[TrialRecord]:
-    """Run one t-sequence (e.g. 'ABA') with the given controllers; return its trial records."""
+                 draws: Sequence[TrialDraws], sequence_index: int = 0, *,
+                 trial_class: type = Trial) -> list[TrialRecord]:
+    """Run one t-sequence (e.g. 'ABA') with the given controllers; return its trial records.
+
+    trial_class: `Trial` or a subclass with compiled step functions (graph/compiled.py).
+    """
     if len(draws) != len(sequence):
         raise ValueError(f"sequence {sequence!r} needs {len(sequence)} trial draws, got {len(draws)}")
     for controller in controllers:
@@ -248,7 +252,7 @@ def run_sequence(model: Model, controllers: Sequence[Controller], sequence: str,
     for v, environment in enumerate(sequence):
         if needs_repositioning(records[-1] if records else None):
             poses = draws[v].start_poses
-        trial = Trial(model, draws[v], environment, poses)
+        trial = trial_class(model, draws[v], environment, poses)
         while not trial.done:
             raw = trial.read_sensors()
             trial.advance([controller.act(raw[r]) for r, controller in enumerate(controllers)])

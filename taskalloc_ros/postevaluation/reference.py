@@ -14,7 +14,7 @@ draw generation 0, `sequences_per_type` ABA then as many BAB, common random numb
                    collision); a ceiling, not an evaluated controller
 
 The controllers without genotypes run the core's trial loop (`core.trial.run_sequence`, here
-line for line on the compiled step functions of graph/compiled.py: the same numbers, about 50x
+on the compiled step functions of graph/compiled.py: the same numbers, about 50x
 faster); genotypes run on the batch engine. Results of the controllers are cached in a JSON
 file keyed on everything they depend on.
 """
@@ -25,10 +25,10 @@ import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Iterable
 
 from taskalloc_ros.core.config import Config
-from taskalloc_ros.evolution.run import write_atomic
+from taskalloc_ros.storage import write_atomic
 from taskalloc_ros.postevaluation import selection as sel
 from taskalloc_ros.postevaluation.shipped import ShippedGroup, model_key
 
@@ -57,45 +57,20 @@ def controllers_of(name: str, robots: int) -> list:
     raise ValueError(f"no reference controller {name!r}")
 
 
-def run_sequence_compiled(model, controllers: Sequence, sequence: str, draws: Sequence,
-                          sequence_index: int = 0) -> list:
-    """`core.trial.run_sequence`, line for line, on graph/compiled.py's CompiledTrial."""
-    from taskalloc_ros.core.trial import needs_repositioning
+def evaluate_reference(name: str, cfg: Config, *, run_seed: int, stream: int,
+                       sequences: list[str], generation: int = 0):
+    """Evaluate one group of the named reference controllers; return a GroupEvaluation.
+
+    The core's trial loop (`core.evaluate.evaluate_controllers`) on graph/compiled.py's
+    CompiledTrial: the same numbers as the plain core, compiled.
+    """
+    from taskalloc_ros.core.evaluate import evaluate_controllers
     from taskalloc_ros.graph.compiled import CompiledTrial, warm_up
 
     warm_up()
-    for controller in controllers:
-        controller.reset()
-    records, poses = [], None
-    for v, environment in enumerate(sequence):
-        if needs_repositioning(records[-1] if records else None):
-            poses = draws[v].start_poses
-        trial = CompiledTrial(model, draws[v], environment, poses)
-        while not trial.done:
-            raw = trial.read_sensors()
-            trial.advance([controller.act(raw[r]) for r, controller in enumerate(controllers)])
-        records.append(trial.record(sequence_index, v))
-        poses = trial.poses.copy()
-    return records
-
-
-def evaluate_reference(name: str, cfg: Config, *, run_seed: int, stream: int,
-                       sequences: list[str], generation: int = 0):
-    """Evaluate one group of the named reference controllers; return a GroupEvaluation."""
-    from taskalloc_ros.core.evaluate import (empty_outputs, evaluation_from_arrays,
-                                             _fill_from_records, build_draws)
-    from taskalloc_ros.core.model import Model
-
-    robots = int(cfg["trial"]["robots"])
-    model = Model.from_config(cfg)
-    draws = build_draws(cfg, 1, robots, sequences, run_seed, generation, stream)
-    outputs = empty_outputs(1, len(sequences), len(sequences[0]), robots)
-    controllers = controllers_of(name, robots)
-    for s, sequence in enumerate(sequences):
-        records = run_sequence_compiled(model, controllers, sequence,
-                                        draws.trials[draws.draw_of_job[0, s]], s)
-        _fill_from_records(records, 0, s, outputs)
-    return evaluation_from_arrays(sequences, *outputs, draws.phase2[draws.draw_of_job])
+    controllers = controllers_of(name, int(cfg["trial"]["robots"]))
+    return evaluate_controllers([controllers], cfg, run_seed=run_seed, generation=generation,
+                                stream=stream, sequences=sequences, trial_class=CompiledTrial)
 
 
 @dataclass
