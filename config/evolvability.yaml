@@ -84,3 +84,10 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {weight_range: [-8.0, 8.0], gain_range: [1.0, 13.0]}
     conditions: [single]
+  rank_until_frozen_gain8_wide8:
+    description: the new defaults + connection weights and biases in [-8, 8] instead of [-4, 4]. With weights of at most 4 a neuron's slope (at most w/4) caps every layer's gain at 1, so a small floor contrast cannot be amplified into a choice of task and no neuron can be bistable; biases of 8 keep the wider sums in the sigmoid's sensitive range (open point 2)
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
+    conditions: [single, multi]
