@@ -208,7 +208,8 @@ def first_reaching(values: np.ndarray, threshold: float) -> int | None:
 
 
 def behaviour(evaluation, environments: np.ndarray) -> dict:
-    """Return what group 0 does per environment: correct allocations, foragers, freezes."""
+    """Return what group 0 does per environment: correct allocations, foragers, patrollers (the
+    group's mean per trial, and each robot's share of trials), freezes and collisions."""
     u = evaluation.u[0].reshape(-1)
     tasks = evaluation.tasks[0].reshape(len(u), -1)
     frozen = evaluation.frozen[0].reshape(len(u), -1)
@@ -219,6 +220,7 @@ def behaviour(evaluation, environments: np.ndarray) -> dict:
         out[f"foragers_{letter}"] = float(np.mean((tasks[mask] == TASK_F).sum(axis=1)))
         out[f"patrollers_{letter}"] = float(np.mean((tasks[mask] == TASK_P).sum(axis=1)))
         out[f"robot_forages_{letter}"] = [float(v) for v in (tasks[mask] == TASK_F).mean(axis=0)]
+        out[f"robot_patrols_{letter}"] = [float(v) for v in (tasks[mask] == TASK_P).mean(axis=0)]
     out["frozen_per_trial"] = float(frozen.sum(axis=1).mean())
     out["collisions_per_trial"] = float(evaluation.collisions[0].mean())
     return out
