@@ -1,4 +1,5 @@
-"""`taskalloc bench`: measure the batch engine (speed, compile, memory) and the node graph."""
+"""`taskalloc bench`: measure the batch engine (speed, compile, profile, memory), the study's
+process pool and the node graph."""
 
 from __future__ import annotations
 
@@ -10,21 +11,27 @@ import sys
 from ..core.config import ConfigError, load_config
 
 NAME = "bench"
-HELP = "benchmark the batch engine and the node graph; print one JSON line per benchmark"
-WHICH = ("engine", "memory", "graph", "all")
+HELP = ("benchmark the batch engine, a study's process pool and the node graph; print one JSON "
+        "line per benchmark")
+WHICH = ("engine", "profile", "study", "memory", "graph", "all")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("which", nargs="?", choices=WHICH, default="all",
-                        help="engine: clonal-generation speed vs the core, compile time; memory: "
-                             "resident memory over consecutive generations; graph: the ROS 2 "
-                             "node graph; all (default): each in turn")
+                        help="engine: clonal-generation speed vs the core, compile time; profile: "
+                             "ns per robot-step of each part of a step (a table on stderr); "
+                             "study: a small study in the process pool, its robot-steps/s vs "
+                             "workers x one thread; memory: resident memory over consecutive "
+                             "generations; graph: the ROS 2 node graph; all (default): each in "
+                             "turn")
     parser.add_argument("--config", action="append", default=[],
                         help="config overlay (repeatable; applied in order over default.yaml)")
     parser.add_argument("--repeats", type=int, default=3,
                         help="engine: generations timed (the median is reported)")
     parser.add_argument("--generations", type=int, default=50,
                         help="memory: consecutive generation-sized evaluations")
+    parser.add_argument("--study-generations", type=int, default=30,
+                        help="study: generations of each run of the study")
     parser.add_argument("--threads", type=int, default=None,
                         help="engine threads (default: config engine.threads; 0 = all cores)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the genotypes and trials")
@@ -54,8 +61,9 @@ def run_graph_benchmark(configs: list[str], soak: list[str] | None = None) -> in
 
 
 def main(args: argparse.Namespace) -> int:
-    if args.repeats < 1 or args.generations < 1:
-        print("taskalloc bench: --repeats and --generations must be at least 1", file=sys.stderr)
+    if args.repeats < 1 or args.generations < 1 or args.study_generations < 1:
+        print("taskalloc bench: --repeats, --generations and --study-generations must be at "
+              "least 1", file=sys.stderr)
         return 2
     try:
         cfg = load_config(*args.config)
@@ -70,6 +78,17 @@ def main(args: argparse.Namespace) -> int:
     if args.which in ("engine", "all"):
         print(json.dumps(bench.engine_benchmark(cfg, repeats=args.repeats, seed=args.seed,
                                                 compile_time=not args.no_compile)), flush=True)
+    if args.which in ("profile", "all"):
+        from ..engine import profile
+
+        result = profile.profile_benchmark(cfg, repeats=args.repeats, seed=args.seed)
+        print(profile.format_table(result), file=sys.stderr, flush=True)
+        print(json.dumps(result), flush=True)
+    if args.which in ("study", "all"):
+        from ..evolution.bench import study_benchmark
+
+        print(json.dumps(study_benchmark(cfg, generations=args.study_generations,
+                                         repeats=args.repeats, seed=args.seed)), flush=True)
     if args.which in ("memory", "all"):
         print(json.dumps(bench.memory_benchmark(cfg, generations=args.generations,
                                                 seed=args.seed)), flush=True)

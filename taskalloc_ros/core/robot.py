@@ -94,10 +94,13 @@ def settle_moves(poses, trig, moves, frozen, blocked_prev, blocked_now, p):
     Frozen robots stay; return the new collisions.
     """
     robots = poses.shape[0]
+    blocked_before = False
     for r in range(robots):
         for q in range(robots):
+            blocked_before |= blocked_prev[r, q]
             blocked_now[r, q] = False
     contact = 2.0 * p.body_radius
+    blocked = False
     for r in range(robots):
         if frozen[r]:
             continue
@@ -118,6 +121,9 @@ def settle_moves(poses, trig, moves, frozen, blocked_prev, blocked_now, p):
             poses[r, 2] = moves[2, r]
             trig[r, 0] = moves[3, r]
             trig[r, 1] = moves[4, r]
+        blocked |= hit
+    if not (blocked or blocked_before):   # no contact now nor before: nothing new, nothing kept
+        return 0
     collisions = 0
     for r in range(robots):
         for q in range(r + 1, robots):

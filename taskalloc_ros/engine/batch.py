@@ -239,13 +239,15 @@ def slot_workspace(slots, robots):
 
     Per lane (slots x robots; slot i's robots are lanes i R .. i R + R - 1): decoded networks,
     network state and scratch, motion inputs and candidate moves (one column per lane), raw
-    channels, wheels, poses and heading (cos, sin) (one row per lane); per slot: the
+    channels, wheels, poses and heading (cos, sin) (one row per lane; the raw channels stored
+    channel by channel, so that the network reads each channel of all lanes along memory,
+    about a fifth faster); per slot: the
     frozen/visited flags, the two blocked-pair matrices, the four step counters; the scored
     outputs of one trial; and the slots' bookkeeping.
     """
     lanes = slots * robots
     return (np.zeros((N_DECODED, lanes)), np.zeros((N_STATE, lanes)),
-            np.zeros((N_SCRATCH, lanes)), np.zeros((lanes, N_RAW)), np.zeros((lanes, 2)),
+            np.zeros((N_SCRATCH, lanes)), np.zeros((N_RAW, lanes)).T, np.zeros((lanes, 2)),
             np.zeros((lanes, 3)), np.zeros((lanes, 2)), np.zeros((MOTION_ROWS, lanes)),
             np.zeros((MOVE_ROWS, lanes)), np.zeros((2, slots, robots), dtype=np.bool_),
             np.zeros((2, slots, robots, robots), dtype=np.bool_),

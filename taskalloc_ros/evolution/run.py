@@ -10,7 +10,7 @@ Layout of a run folder (result files are byte-identical between two runs of the 
     archive.csv            one row per archived group: generation, place, scores, row in the .npy
     summary.json           written last: the run is finished when it exists
     checkpoint.npz         algorithm state and log lengths, rewritten atomically every k gens
-    timings.log            wall-clock seconds per generation (not a result file)
+    timings.log            wall-clock seconds (and robot-steps) per generation (not a result file)
     .lock                  flock'ed by the process running the folder; holds its pid and host
 
 Every name inside is relative: a folder can be moved or copied elsewhere and resumed there.
@@ -117,6 +117,8 @@ def make_evaluator(cfg: Config, name: str | None = None) -> Evaluator:
         result = evaluate_groups(
             groups, cfg, run_seed=seed, generation=generation, stream=STREAM_EVOLUTION
         )
+        # robot-steps simulated, for timings.log (study throughput, `taskalloc bench study`)
+        evaluate.robot_steps = int(result.steps_run.sum()) * int(result.tasks.shape[-1])
         return result.M_bar, result.L_bar
 
     return evaluate
@@ -757,9 +759,11 @@ def run_generations(plan: RunPlan, recorder: Recorder, first: int, progress: boo
                 if algorithm.generation % every == 0 or algorithm.generation == plan.generations:
                     checkpoint(plan, recorder)
                 seconds = time.perf_counter() - began
+                steps = getattr(plan.evaluator, "robot_steps", None)
                 timings.write(
                     f"generation {generation} evaluate_s {evaluated - began:.4f} "
-                    f"total_s {seconds:.4f}\n"
+                    f"total_s {seconds:.4f}"
+                    + ("" if steps is None else f" robot_steps {steps}") + "\n"
                 )
                 timings.flush()
                 bar.update(told, seconds)

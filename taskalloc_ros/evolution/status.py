@@ -60,7 +60,7 @@ def seconds_per_generation(folder: Path) -> float | None:
     seconds = []
     for line in lines:
         parts = line.split()
-        if len(parts) == 6 and parts[0] == "generation" and parts[4] == "total_s":
+        if len(parts) >= 6 and parts[0] == "generation" and parts[4] == "total_s":
             try:
                 seconds.append(float(parts[5]))
             except ValueError:

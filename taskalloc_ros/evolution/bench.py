@@ -1,0 +1,86 @@
+"""Study throughput: does `taskalloc study`'s process pool keep every core busy?
+
+`taskalloc bench study` times the engine on one thread (clonal generations, as
+`taskalloc bench engine`), then runs a small study of clonal runs (one per worker, each its
+engine on one thread) in the process pool of `evolution.study`, and reports the study's
+robot-steps per second of wall-clock time (from the runs' timings.log, which records the
+robot-steps of each generation) beside workers x the one-thread figure. The wall-clock time
+covers everything a study does: starting the worker processes, loading the compiled engine,
+evolution's own bookkeeping and checkpoints.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from taskalloc_ros.core.config import Config
+from taskalloc_ros.core.evaluate import evaluate_groups
+from taskalloc_ros.evolution.run import TIMINGS
+from taskalloc_ros.evolution.study import run_study
+
+
+def logged_robot_steps(folder: Path) -> int:
+    """Return the robot-steps that a run folder's timings.log records (0 where none are)."""
+    total = 0
+    for line in (folder / TIMINGS).read_text(encoding="utf-8").splitlines():
+        parts = line.split()
+        if parts[:1] == ["generation"] and "robot_steps" in parts:
+            total += int(parts[parts.index("robot_steps") + 1])
+    return total
+
+
+def one_thread_rate(cfg: Config, *, repeats: int = 3, seed: int = 0) -> float:
+    """Return the engine's robot-steps per second on one thread (median of clonal generations)."""
+    from taskalloc_ros.engine.batch import set_threads
+    from taskalloc_ros.engine.bench import clonal_generation, robot_steps
+
+    one = cfg.with_overrides({"engine": {"threads": 1}}, source="study benchmark")
+    groups = clonal_generation(one, seed)
+    previous = set_threads(1)
+    try:
+        evaluate_groups(groups[:1], one, run_seed=seed, sequences=["A"])   # load the engine
+        rates = []
+        for generation in range(repeats):
+            started = time.perf_counter()
+            evaluation = evaluate_groups(groups, one, run_seed=seed, generation=generation)
+            rates.append(robot_steps(evaluation) / (time.perf_counter() - started))
+    finally:
+        set_threads(previous)
+    return float(np.median(rates))
+
+
+def study_benchmark(cfg: Config, *, generations: int = 30, workers: int | None = None,
+                    repeats: int = 3, seed: int = 0) -> dict:
+    """Run a clonal study of one run per worker in the process pool; return its throughput."""
+    from taskalloc_ros.engine.bench import load_average
+
+    workers = workers or os.cpu_count() or 1
+    load_before = load_average()
+    single = one_thread_rate(cfg, repeats=repeats, seed=seed)
+    study = cfg.with_overrides({
+        "evolution": {"generations": generations},
+        "study": {"conditions": ["clonal"], "seeds": list(range(1, workers + 1))},
+    }, source="study benchmark")
+    with tempfile.TemporaryDirectory(prefix="taskalloc-bench-study-") as tmp:
+        out = Path(tmp) / "study"
+        started = time.perf_counter()
+        outcomes = run_study(out, study, workers=workers)
+        wall = time.perf_counter() - started
+        failed = [run.name for run, _, error in outcomes if error is not None]
+        if failed:
+            raise RuntimeError(f"study benchmark: runs failed: {', '.join(failed)}")
+        steps = sum(logged_robot_steps(run.folder) for run, _, _ in outcomes)
+    rate = steps / wall
+    return {"benchmark": "study", "runs": workers, "workers": workers,
+            "generations": generations, "robot_steps": steps, "wall_s": round(wall, 2),
+            "study_robot_steps_per_s": round(rate),
+            "one_thread_robot_steps_per_s": round(single),
+            "workers_x_one_thread": round(workers * single),
+            "ratio": round(rate / (workers * single), 3),
+            "load_avg_1m": load_before, "load_avg_1m_end": load_average(),
+            "cpus": os.cpu_count()}
