@@ -75,32 +75,10 @@ def ir_table_response(gap, bearing, sensor, table, table_meta):
 
 
 @jitable_arrays
-def ir_obstacle(out, r, dx, dy, cos_h, sin_h, gap, inverse, factor, axes, p, table, table_meta):
-    """Add an obstacle at (dx, dy) from robot r (world frame, 1 / distance: inverse) to r's 8
-    IR readings; factor is `ir_distance_factor(gap)` (parametric model)."""
-    forward = (dx * cos_h + dy * sin_h) * inverse   # obstacle direction, robot frame
-    left = (dy * cos_h - dx * sin_h) * inverse
-    if p.use_ir_table:
-        bearing = math.atan2(left, forward)
-        for s in range(N_IR):
-            out[r, s] += ir_table_response(gap, bearing, s, table, table_meta)
-        return
-    if factor == 0.0:
-        return
-    for s in range(N_IR):
-        cos_delta = forward * axes[s, 0] + left * axes[s, 1]
-        if cos_delta > p.ir_cos_aperture:
-            out[r, s] += factor * (cos_delta - p.ir_cos_aperture)
-
-
-@jitable_arrays
 def read_ir(poses, trig, axes, noise, k, p, table, table_meta, out):
     """Write every robot's 8 IR readings (with step k's noise) into out[:, 0:8].
 
-    trig holds (cos, sin) of each robot's heading. Each pair of robots is looked at once (its
-    distance serves both); robot r's obstacles are still added in index order (robots q < r
-    while their own turn came, then q > r in r's turn), so the sums are those of a loop over
-    q for each r.
+    trig holds (cos, sin) of each robot's heading.
     """
     robots = poses.shape[0]
     if p.use_ir_table:
@@ -108,11 +86,12 @@ def read_ir(poses, trig, axes, noise, k, p, table, table_meta, out):
     else:
         reach = 2.0 * p.body_radius + p.ir_range
     for r in range(robots):
+        x, y, cos_h, sin_h = poses[r, 0], poses[r, 1], trig[r, 0], trig[r, 1]
         for s in range(N_IR):
             out[r, s] = 0.0
-    for r in range(robots):
-        x, y = poses[r, 0], poses[r, 1]
-        for q in range(r + 1, robots):
+        for q in range(robots):
+            if q == r:
+                continue
             dx = poses[q, 0] - x
             dy = poses[q, 1] - y
             d2 = dx * dx + dy * dy
@@ -121,12 +100,20 @@ def read_ir(poses, trig, axes, noise, k, p, table, table_meta, out):
             distance = math.sqrt(d2)
             gap = distance - 2.0 * p.body_radius
             inverse = 1.0 / distance
-            # ir_response, its distance part hoisted (one per pair)
-            factor = 0.0 if p.use_ir_table else ir_distance_factor(gap, p)
-            ir_obstacle(out, r, dx, dy, trig[r, 0], trig[r, 1], gap, inverse, factor, axes, p,
-                        table, table_meta)
-            ir_obstacle(out, q, x - poses[q, 0], y - poses[q, 1], trig[q, 0], trig[q, 1], gap,
-                        inverse, factor, axes, p, table, table_meta)
+            forward = (dx * cos_h + dy * sin_h) * inverse   # obstacle direction, robot frame
+            left = (dy * cos_h - dx * sin_h) * inverse
+            if p.use_ir_table:
+                bearing = math.atan2(left, forward)
+                for s in range(N_IR):
+                    out[r, s] += ir_table_response(gap, bearing, s, table, table_meta)
+                continue
+            factor = ir_distance_factor(gap, p)   # ir_response, its distance part hoisted
+            if factor == 0.0:
+                continue
+            for s in range(N_IR):
+                cos_delta = forward * axes[s, 0] + left * axes[s, 1]
+                if cos_delta > p.ir_cos_aperture:
+                    out[r, s] += factor * (cos_delta - p.ir_cos_aperture)
         for s in range(N_IR):
             value = min(out[r, s], 1.0) + noise[k, r, s]
             out[r, s] = min(max(value, 0.0), 1.0)
