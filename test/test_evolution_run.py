@@ -431,3 +431,22 @@ def test_result_files_hold_the_scores_a_direct_evaluation_gives(tmp_path, condit
     places = [[float(r["M_bar"] if condition == "clonal" else r["F_bar"]) for r in archive
                if int(r["generation"]) == g] for g in range(3)]
     assert all(p == sorted(p, reverse=True) for p in places)   # best first
+
+
+def test_timings_log_records_the_robot_steps_of_each_batch_generation(tmp_path):
+    from taskalloc_ros.evolution.bench import logged_generations
+    from taskalloc_ros.evolution.status import seconds_per_generation
+
+    cfg = tiny_config("clonal", generations=3).with_overrides(
+        {"trial": {"steps": 30, "phase1_steps": 10, "phase2_steps_range": [10, 12]},
+         "evaluation": {"sequences": ["AB", "BA"]}})
+    run_evolution(tmp_path, cfg)   # the batch evaluator
+    lines = [line.split() for line in (tmp_path / "timings.log").read_text().splitlines()
+             if line.startswith("generation ")]
+    steps = [int(parts[parts.index("robot_steps") + 1]) for parts in lines]
+    groups, robots = int(cfg["evolution"]["groups_clonal"]), int(cfg["trial"]["robots"])
+    most = groups * 2 * 2 * 30 * robots      # groups x sequences x trials x steps x robots
+    assert len(steps) == 3 and all(groups * 2 * 2 * robots <= s <= most for s in steps)
+    assert logged_generations(tmp_path) == (sum(steps), pytest.approx(
+        sum(float(parts[parts.index("total_s") + 1]) for parts in lines)))
+    assert seconds_per_generation(tmp_path) is not None   # `taskalloc status` still reads it

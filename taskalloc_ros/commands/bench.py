@@ -30,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="engine: generations timed (the median is reported)")
     parser.add_argument("--generations", type=int, default=50,
                         help="memory: consecutive generation-sized evaluations")
-    parser.add_argument("--study-generations", type=int, default=30,
+    parser.add_argument("--study-generations", type=int, default=40,
                         help="study: generations of each run of the study")
     parser.add_argument("--threads", type=int, default=None,
                         help="engine threads (default: config engine.threads; 0 = all cores)")

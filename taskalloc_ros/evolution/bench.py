@@ -4,9 +4,11 @@
 `taskalloc bench engine`), then runs a small study of clonal runs (one per worker, each its
 engine on one thread) in the process pool of `evolution.study`, and reports the study's
 robot-steps per second of wall-clock time (from the runs' timings.log, which records the
-robot-steps of each generation) beside workers x the one-thread figure. The wall-clock time
-covers everything a study does: starting the worker processes, loading the compiled engine,
-evolution's own bookkeeping and checkpoints.
+robot-steps of each generation) beside workers x the one-thread figure (`ratio`). The
+wall-clock time covers everything a study does: starting the worker processes, loading the
+compiled engine, evolution's own bookkeeping and checkpoints; `generations_ratio` leaves out
+the start (each run's robot-steps over the seconds of its generations, summed over the runs
+that ran side by side), which is what a long study approaches.
 """
 
 from __future__ import annotations
@@ -24,14 +26,16 @@ from taskalloc_ros.evolution.run import TIMINGS
 from taskalloc_ros.evolution.study import run_study
 
 
-def logged_robot_steps(folder: Path) -> int:
-    """Return the robot-steps that a run folder's timings.log records (0 where none are)."""
-    total = 0
+def logged_generations(folder: Path) -> tuple[int, float]:
+    """Return the robot-steps and the seconds of the generations in a run folder's timings.log
+    (the generations that record their robot-steps)."""
+    steps, seconds = 0, 0.0
     for line in (folder / TIMINGS).read_text(encoding="utf-8").splitlines():
         parts = line.split()
         if parts[:1] == ["generation"] and "robot_steps" in parts:
-            total += int(parts[parts.index("robot_steps") + 1])
-    return total
+            steps += int(parts[parts.index("robot_steps") + 1])
+            seconds += float(parts[parts.index("total_s") + 1])
+    return steps, seconds
 
 
 def one_thread_rate(cfg: Config, *, repeats: int = 3, seed: int = 0) -> float:
@@ -54,7 +58,7 @@ def one_thread_rate(cfg: Config, *, repeats: int = 3, seed: int = 0) -> float:
     return float(np.median(rates))
 
 
-def study_benchmark(cfg: Config, *, generations: int = 30, workers: int | None = None,
+def study_benchmark(cfg: Config, *, generations: int = 40, workers: int | None = None,
                     repeats: int = 3, seed: int = 0) -> dict:
     """Run a clonal study of one run per worker in the process pool; return its throughput."""
     from taskalloc_ros.engine.bench import load_average
@@ -74,13 +78,18 @@ def study_benchmark(cfg: Config, *, generations: int = 30, workers: int | None =
         failed = [run.name for run, _, error in outcomes if error is not None]
         if failed:
             raise RuntimeError(f"study benchmark: runs failed: {', '.join(failed)}")
-        steps = sum(logged_robot_steps(run.folder) for run, _, _ in outcomes)
+        logged = [logged_generations(run.folder) for run, _, _ in outcomes]
+    steps = sum(count for count, _ in logged)
     rate = steps / wall
+    # while the runs ran side by side: the sum of each run's own robot-steps per second
+    running = sum(count / seconds for count, seconds in logged if seconds > 0)
     return {"benchmark": "study", "runs": workers, "workers": workers,
             "generations": generations, "robot_steps": steps, "wall_s": round(wall, 2),
             "study_robot_steps_per_s": round(rate),
             "one_thread_robot_steps_per_s": round(single),
             "workers_x_one_thread": round(workers * single),
             "ratio": round(rate / (workers * single), 3),
+            "generations_robot_steps_per_s": round(running),
+            "generations_ratio": round(running / (workers * single), 3),
             "load_avg_1m": load_before, "load_avg_1m_end": load_average(),
             "cpus": os.cpu_count()}
