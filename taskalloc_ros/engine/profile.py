@@ -106,7 +106,7 @@ def record_states(cfg: Config, groups: np.ndarray, seed: int = 0) -> dict:
     return rec
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def time_ir(steps, length, poses, trig, ir_noise, p, axes, table, meta, raw):
     robots = raw.shape[0] // length.shape[0]
     for t in range(steps):
@@ -117,7 +117,7 @@ def time_ir(steps, length, poses, trig, ir_noise, p, axes, table, meta, raw):
                     raw[lanes])
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def time_floor(steps, length, poses, nest_radius, p, raw):
     robots = raw.shape[0] // length.shape[0]
     for t in range(steps):
@@ -127,7 +127,7 @@ def time_floor(steps, length, poses, nest_radius, p, raw):
                 raw[r, 8] = read_floor(poses[k, r, 0], poses[k, r, 1], nest_radius[g], 0, p)
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def time_camera(steps, length, poses, trig, phase, light, p, raw):
     robots = raw.shape[0] // length.shape[0]
     for t in range(steps):
@@ -138,7 +138,7 @@ def time_camera(steps, length, poses, trig, phase, light, p, raw):
             read_camera(poses[k, lanes], trig[k, lanes], lx, ly, colour, p, raw[lanes])
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def time_network(steps, length, raw_steps, phys, state_steps, ntable, ncounts, raw, state,
                  scratch, wheels, run):
     robots = raw.shape[0] // length.shape[0]
@@ -155,7 +155,7 @@ def time_network(steps, length, raw_steps, phys, state_steps, ntable, ncounts, r
             batch.act_compiled(phys, state, raw, ntable, ncounts, scratch, wheels)
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def time_drive(steps, length, poses, trig, motion_steps, motor_noise, p, wheels, motion,
                moves):
     robots = motion.shape[1] // length.shape[0]
@@ -171,7 +171,7 @@ def time_drive(steps, length, poses, trig, motion_steps, motor_noise, p, wheels,
         batch.drive_compiled(motion, p, moves)
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def time_settle(steps, length, poses_steps, trig_steps, moves_steps, frozen_steps,
                 blocked_steps, phase, nest_radius, light, p, poses, trig, frozen, blocked_prev,
                 blocked_now, counters, visited, run):
@@ -225,7 +225,7 @@ def part_timings(rec: dict, steps: int, repeats: int) -> dict[str, float]:
     nest_radius = np.ascontiguousarray(draws.nest_radius[d, 0])
     light = np.ascontiguousarray(draws.light[d, 0])
     length, phase = rec["length"], rec["phase"]
-    raw = np.zeros((N_RAW, lanes)).T   # channel by channel, as batch.slot_workspace
+    raw = np.zeros_like(batch.slot_workspace(n_groups, robots)[3])   # the engine's layout
     state = np.ascontiguousarray(rec["state"][0])
     scratch, wheels = np.zeros((N_SCRATCH, lanes)), np.zeros((lanes, 2))
     motion, moves = np.zeros((MOTION_ROWS, lanes)), np.zeros((MOVE_ROWS, lanes))
