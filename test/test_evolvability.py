@@ -81,6 +81,14 @@ def test_experiment_runs_every_variant_and_reports_post_evaluated_finals(tmp_pat
          str(experiment_file(tmp_path)), "--out", str(out), "--workers", "1"],
         capture_output=True, text=True, timeout=600)
     assert again.returncode == 0 and list(csv.DictReader(open(out / "evolvability.csv"))) == rows
+    # a narrowed invocation (another seed) adds its run to the variant's study, keeping seed 3
+    more = subprocess.run(
+        [sys.executable, "-m", "taskalloc_ros.cli", "evolvability",
+         str(experiment_file(tmp_path)), "--out", str(out), "--workers", "1",
+         "--variants", "until_frozen", "--seeds", "4"],
+        capture_output=True, text=True, timeout=600)
+    assert more.returncode == 0, more.stderr
+    assert load_config(out / "until_frozen" / "study.yaml")["study"]["seeds"] == [3, 4]
 
 
 @pytest.mark.parametrize("change, message", [

@@ -339,15 +339,29 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     return results
 
 
+def finished_seeds(condition_folder: Path, summary: str) -> list[int]:
+    """Return the seeds of the finished runs (seed_N/<summary>) in a condition folder, sorted."""
+    if not condition_folder.is_dir():
+        return []
+    seeds = []
+    for run in condition_folder.glob("seed_*"):
+        tail = run.name[len("seed_"):]
+        if tail.isdigit() and (run / summary).is_file():
+            seeds.append(int(tail))
+    return sorted(seeds)
+
+
 def write_variant_study(experiment: Experiment, variant: Variant, out: Path) -> None:
     """Write OUT/<variant>/study.yaml naming its finished runs, so that `taskalloc postevaluate`
-    and `taskalloc report` take the variant's folder as a study (Table 1, Figures 3-7)."""
+    and `taskalloc report` take the variant's folder as a study (Table 1, Figures 3-7).
+
+    Every finished run on disk counts, not only those of this invocation's `--seeds`, so that
+    narrowed invocations add up to one study."""
     from taskalloc_ros.evolution.run import SUMMARY
     from taskalloc_ros.evolution.study import STUDY_CONFIG
 
     folder = out / variant.name
-    done = [(c, s) for c in variant.conditions for s in experiment.seeds
-            if (folder / c / f"seed_{s}" / SUMMARY).is_file()]
+    done = [(c, s) for c in variant.conditions for s in finished_seeds(folder / c, SUMMARY)]
     if not done:
         return
     conditions = [c for c in variant.conditions if any(c == d for d, _ in done)]
