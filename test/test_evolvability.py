@@ -89,6 +89,10 @@ def test_experiment_runs_every_variant_and_reports_post_evaluated_finals(tmp_pat
         capture_output=True, text=True, timeout=600)
     assert more.returncode == 0, more.stderr
     assert load_config(out / "until_frozen" / "study.yaml")["study"]["seeds"] == [3, 4]
+    rows = list(csv.DictReader(open(out / "evolvability.csv")))
+    assert [(r["variant"], r["condition"], r["seed"]) for r in rows] == [
+        ("nothing", "clonal", "3"), ("nothing", "single", "3"), ("until_frozen", "single", "3"),
+        ("until_frozen", "single", "4")]
 
 
 @pytest.mark.parametrize("change, message", [

@@ -5,7 +5,9 @@
 Writes evolvability.csv (one row per run), trajectories.csv (best group's in-run M_bar, every
 5th generation), the figures, table.md (the CSV as a Markdown table) and final_groups.csv
 (what each run's final best group does: per robot, foraging rate in A and B, gain, beta_I,
-floor-neuron rates).
+floor-neuron rates), and best_groups/: each post-evaluated run's best group (the paper's
+best-group test, `taskalloc postevaluate`) as .npy beside a .json of its provenance, so the
+groups outlive the run folders.
 """
 
 import csv
@@ -40,4 +42,21 @@ with open(here / "final_groups.csv", "w") as out:
                       f"{final['robot_forages_A'][i]:.3f},{final['robot_forages_B'][i]:.3f},"
                       f"{robot['gain']},{robot['beta_I']},{robot['floor_rate_outside']},"
                       f"{robot['floor_rate_B']},{robot['floor_rate_A']}\n")
-print(f"docs/evolvability: {len(rows)} runs")
+groups = here / "best_groups"
+groups.mkdir(exist_ok=True)
+shipped = 0
+for r in rows:
+    run = src / r["variant"] / r["condition"] / f"seed_{r['seed']}"
+    summary = run / "postevaluation" / "summary.json"
+    if not summary.is_file():
+        continue
+    best = json.loads(summary.read_text())["best_group"]
+    name = f"{r['variant']}_{r['condition']}_seed{r['seed']}"
+    shutil.copy(run / "postevaluation" / "best_group.npy", groups / f"{name}.npy")
+    (groups / f"{name}.json").write_text(json.dumps(
+        {"variant": r["variant"], "condition": r["condition"], "seed": int(r["seed"]),
+         "run_generations": int(r["generations"]), "generation": best["generation"],
+         "M_bar": best["M_bar"], "L_bar": best["L_bar"], "held_out_trials": 240,
+         "config": f"{r['variant']} of config/evolvability.yaml"}, indent=1) + "\n")
+    shipped += 1
+print(f"docs/evolvability: {len(rows)} runs, {shipped} best groups")

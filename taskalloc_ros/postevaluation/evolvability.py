@@ -169,6 +169,19 @@ def experiment_runs(experiment: Experiment, out: Path) -> list[ExperimentRun]:
             for seed in experiment.seeds]
 
 
+def reported_runs(experiment: Experiment, out: Path) -> list[ExperimentRun]:
+    """Return the runs a report covers: the experiment's, plus every run of its variants and
+    conditions measured on disk with another seed (a narrowed `--seeds` invocation)."""
+    runs = []
+    for variant in experiment.variants:
+        for condition in variant.conditions:
+            measured = finished_seeds(out / variant.name / condition, RESULT)
+            for seed in sorted(set(experiment.seeds) | set(measured)):
+                runs.append(ExperimentRun(variant, condition, seed,
+                                          out / variant.name / condition / f"seed_{seed}"))
+    return runs
+
+
 def run_config(experiment: Experiment, run: ExperimentRun, threads: int) -> Config:
     """Return the resolved config of one run."""
     cfg = load_config(*experiment.base, overrides=run.variant.overlay)
@@ -334,7 +347,7 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     for variant in experiment.variants:
         write_variant_study(experiment, variant, out)
     report = report or experiment
-    report_runs = experiment_runs(report, out)
+    report_runs = reported_runs(report, out)
     write_report(report, out, report_runs, cached_results(report_runs))
     return results
 
