@@ -12,6 +12,7 @@ from taskalloc_ros.core.config import load_config
 from taskalloc_ros.core.ctrnn import (BETA_I, BETA_INTER, BETA_O, GAIN, N_GENES, TAU, CTRNNController,
                                       check_genotype, decode_genotype)
 from taskalloc_ros.core.evaluate import evaluate_groups
+from taskalloc_ros.core.params import allocation_rule_code
 from taskalloc_ros.core.fitness import (F_bar, L_bar, M_bar, allocation_score, collision_penalty,
                                         plasticity_index, score_trial, task_counts, theta)
 from taskalloc_ros.core.model import Model
@@ -79,6 +80,19 @@ def test_incorrect_allocation_scores_two_eta_over_r():
     assert allocation_score(5, 0, 5, ENV_A, 0) == 5.0  # majority_only rule
     # Env B, a frozen robot does no task: 3 patrol + 1 forage + 1 none -> incorrect, eta = 3
     assert allocation_score(1, 3, 5, ENV_B, 1) == pytest.approx(1.2)
+
+
+def test_rest_free_rule_lets_a_robot_do_neither_task():
+    rest_free = allocation_rule_code("majority_with_minority_rest_free")
+    assert rest_free == 2 and allocation_rule_code("majority_with_minority") == 1
+    # 3 forage, 1 patrols, 1 does neither: right in A under rest_free only
+    assert allocation_score(3, 1, 5, ENV_A, rest_free) == 5.0
+    assert allocation_score(3, 1, 5, ENV_A, 1) == pytest.approx(1.2)
+    assert allocation_score(1, 3, 5, ENV_B, rest_free) == 5.0
+    # the minority is still required, and the majority too
+    assert allocation_score(3, 0, 5, ENV_A, rest_free) == pytest.approx(1.2)
+    assert allocation_score(2, 2, 5, ENV_A, rest_free) == pytest.approx(0.8)
+    assert allocation_score(0, 2, 5, ENV_B, rest_free) == pytest.approx(0.8)
 
 
 def test_collision_penalty_is_1_with_no_collisions_and_0_4_with_10():

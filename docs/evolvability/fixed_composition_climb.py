@@ -1,6 +1,7 @@
 """Can local search make an evolved forager read the floor? A (1 + 39) hill-climb of one genotype.
 
-    python docs/evolvability/fixed_composition_climb.py RUN_DIR [--iterations 25] > climb.log
+    python docs/evolvability/fixed_composition_climb.py RUN_DIR [--iterations 25]
+        [--allocation-rule majority_with_minority_rest_free] > climb.log
 
 The run's final best group is taken apart: its forager F (the robot that forages most), and
 two of its patrollers P. The candidate X starts as F with one gene changed (gene 80, the
@@ -29,9 +30,13 @@ parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("run_dir")
 parser.add_argument("--iterations", type=int, default=25)
 parser.add_argument("--seed", type=int, default=5)
+parser.add_argument("--allocation-rule", default=None,
+                    help="evaluate under this trial.allocation_rule instead of the run's")
 args = parser.parse_args()
 
-cfg = load_config(f"{args.run_dir}/config.yaml")
+cfg = load_config(f"{args.run_dir}/config.yaml", overrides=(
+    {"trial": {"allocation_rule": args.allocation_rule}} if args.allocation_rule else None))
+print(f"allocation rule: {cfg['trial']['allocation_rule']}")
 best = load_results(args.run_dir)["best_groups"][-1]
 sequences = postevaluation_sequences(40)
 held_out = evaluate_groups(best[None], cfg, run_seed=1, generation=0, stream=STREAM_POSTEVALUATION,

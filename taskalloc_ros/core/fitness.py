@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from .jit import jitable, jitable_arrays
 
-from .params import ENV_A, TASK_F, TASK_NONE, TASK_P
+from .params import ENV_A, RULE_MAJORITY_ONLY, RULE_REST_FREE, TASK_F, TASK_NONE, TASK_P
 
 M_OPTIMUM = 7.0
 
@@ -28,12 +28,17 @@ def task_done(frozen, visited, phase2_in_nest, phase2_steps, keep_earned=0):
 
 @jitable
 def allocation_correct(n_f, n_p, robots, environment, minority_required):
-    """Return whether Phase 2 is correctly allocated (open point 6)."""
-    if n_f + n_p != robots:
+    """Return whether Phase 2 is correctly allocated (open point 6).
+
+    minority_required (trial.allocation_rule): 0 majority_only, 1 majority_with_minority (both:
+    every robot does one task), 2 majority_with_minority_rest_free (a majority on the priority
+    task and at least one robot on the other; the rest may do neither).
+    """
+    if minority_required != RULE_REST_FREE and n_f + n_p != robots:
         return False
     if environment == ENV_A:
-        return 2 * n_f > robots and (n_p >= 1 or not minority_required)
-    return 2 * n_p > robots and (n_f >= 1 or not minority_required)
+        return 2 * n_f > robots and (n_p >= 1 or minority_required == RULE_MAJORITY_ONLY)
+    return 2 * n_p > robots and (n_f >= 1 or minority_required == RULE_MAJORITY_ONLY)
 
 
 @jitable

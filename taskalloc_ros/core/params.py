@@ -35,6 +35,18 @@ OUT_COLLISIONS, OUT_STEPS_RUN, OUT_EARLY_END = 0, 1, 2  # integer outputs (..., 
 OUT_S1, OUT_S3, OUT_TASK, OUT_FROZEN = 0, 1, 2, 3       # per-robot outputs (..., 4, R)
 
 
+# trial.allocation_rule (open point 6) as the integer the compiled code reads
+RULE_MAJORITY_ONLY, RULE_WITH_MINORITY, RULE_REST_FREE = 0, 1, 2
+ALLOCATION_RULES = {"majority_only": RULE_MAJORITY_ONLY,
+                    "majority_with_minority": RULE_WITH_MINORITY,
+                    "majority_with_minority_rest_free": RULE_REST_FREE}
+
+
+def allocation_rule_code(name: str) -> int:
+    """Return the integer of a trial.allocation_rule name (the config schema checks the name)."""
+    return ALLOCATION_RULES[name]
+
+
 class WorldParams(NamedTuple):
     """Scalar parameters of world, robot, sensors and trial (plain floats and ints)."""
 
@@ -96,7 +108,7 @@ def world_params(cfg: Config) -> WorldParams:
         max_collisions=int(trial["max_collisions"]),
         penalty_per_collision=float(trial["collision_penalty_per_collision"]),
         penalty_floor=float(trial["collision_penalty_floor"]),
-        minority_required=int(trial["allocation_rule"] == "majority_with_minority"),
+        minority_required=allocation_rule_code(trial["allocation_rule"]),
         frozen_keep_earned=int(trial["frozen_robot_scores"] == "until_frozen"),
         collision_keeps_turn=int(robot["collision_rule"] == "undo_translation"),
         ctrnn_dt=float(cfg["ctrnn"]["dt"]),
