@@ -156,3 +156,62 @@ def test_ray_path_on_a_local_ray_instance(tmp_path, references):
         check_against(references, partial)
     finally:
         ray.shutdown()
+
+
+def child_pids(pid):
+    """Pids whose parent is pid (read from /proc)."""
+    children = []
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            fields = dict(line.split(":\t", 1) for line in status.read_text().splitlines()
+                          if ":\t" in line)
+        except OSError:
+            continue
+        if fields.get("PPid", "").strip() == str(pid):
+            children.append(int(status.parent.name))
+    return children
+
+
+def alive(pid):
+    try:
+        state = Path(f"/proc/{pid}/status").read_text().split("State:\t", 1)[1][0]
+    except (OSError, IndexError):
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc (Linux)")
+def test_killed_study_leaves_no_worker_running(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    overlay = tmp_path / "long.yaml"
+    overlay.write_text(
+        "study: {conditions: [clonal], seeds: [1, 2]}\n"
+        "evolution: {generations: 100000, groups_clonal: 4, truncation: 3, "
+        "archive_best_groups: 2}\n"
+        "evaluation: {sequences: [ABA]}\n")
+    out = tmp_path / "s"
+    study = subprocess.Popen([sys.executable, "-m", "taskalloc_ros.cli", "study", "--config",
+                              str(overlay), "--out", str(out), "--workers", "2",
+                              "--no-progress"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 300
+        while not all((out / "clonal" / f"seed_{s}" / "generations.csv").exists()
+                      for s in (1, 2)):
+            assert study.poll() is None and time.monotonic() < deadline, "study did not start"
+            time.sleep(0.5)
+        workers = [pid for pid in child_pids(study.pid) if alive(pid)]
+        assert len(workers) >= 2, workers
+        study.send_signal(signal.SIGKILL)
+        study.wait()
+        deadline = time.monotonic() + 30
+        while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not [pid for pid in workers if alive(pid)], "workers outlived their study"
+    finally:
+        if study.poll() is None:
+            study.kill()

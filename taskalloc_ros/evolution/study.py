@@ -18,6 +18,8 @@ import multiprocessing
 import os
 import sys
 import tempfile
+import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +34,8 @@ from taskalloc_ros.core.config import load_config
 
 STUDY_CONFIG = "study.yaml"
 STUDY_TABLE = "study.csv"
+PARENT_POLL_S = 1.0  # how often a pool worker checks that the study process is still there
+EXIT_PARENT_GONE = 143  # 128 + SIGTERM: the exit of a worker whose study was killed
 TABLE_COLUMNS = ("condition", "seed", "status", "generations", "best_M_bar", "best_L_bar",
                  "best_F_bar", "folder")
 
@@ -136,6 +140,23 @@ def limit_threads(threads: int) -> None:
     os.environ["NUMBA_NUM_THREADS"] = str(threads)
 
 
+def start_pool_worker(threads: int, parent: int) -> None:
+    """Pool initialiser: limit the engine's threads, and end this worker when its parent dies.
+
+    A study killed by SIGTERM or SIGKILL cannot shut its pool down; without this its workers
+    would go on evolving (and holding their run folders' locks) for the rest of their runs.
+    A run's files are written atomically, so the interrupted run resumes from its checkpoint.
+    """
+    limit_threads(threads)
+
+    def watch_parent() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_S)
+        os._exit(EXIT_PARENT_GONE)
+
+    threading.Thread(target=watch_parent, name="watch-parent", daemon=True).start()
+
+
 def pack_folder(folder: Path) -> dict[str, bytes]:
     """Return a folder's files as {name: bytes}, hidden ones (lock, temporaries) left out."""
     if not folder.is_dir():
@@ -176,8 +197,8 @@ def run_local(runs: list[StudyRun], cfg: Config, workers: int, on_done: Callable
     """Run the study's runs in a pool of `workers` spawned processes."""
     threads = max(1, (os.cpu_count() or 1) // workers)
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=limit_threads,
-                             initargs=(threads,)) as pool:
+    with ProcessPoolExecutor(workers, mp_context=context, initializer=start_pool_worker,
+                             initargs=(threads, os.getpid())) as pool:
         futures = {pool.submit(run_one, str(run.folder), run_config(cfg, run)): run
                    for run in runs}
         pending = set(futures)

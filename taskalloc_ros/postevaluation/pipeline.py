@@ -603,7 +603,7 @@ def postevaluate_study(study_dir: str | Path, overlays: Iterable[str | Path] = (
     import os
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    from taskalloc_ros.evolution.study import limit_threads
+    from taskalloc_ros.evolution.study import start_pool_worker
 
     study_dir = Path(study_dir).resolve()
     say = log or _stderr
@@ -648,8 +648,8 @@ def postevaluate_study(study_dir: str | Path, overlays: Iterable[str | Path] = (
         else:
             threads = max(1, (os.cpu_count() or 1) // workers)
             context = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(workers, mp_context=context, initializer=limit_threads,
-                                     initargs=(threads,)) as pool:
+            with ProcessPoolExecutor(workers, mp_context=context, initializer=start_pool_worker,
+                                     initargs=(threads, os.getpid())) as pool:
                 futures = {pool.submit(_pool_job, str(folder), overlays): (condition, seed, folder)
                            for condition, seed, folder in todo}
                 pending = set(futures)
