@@ -91,3 +91,56 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
     conditions: [single, multi]
+  rank_until_frozen_gain8_rest_free:
+    description: the new defaults + a correct allocation needs the majority on the priority task and at least one robot on the other, the rest may do neither (open point 6)
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, allocation_rule: majority_with_minority_rest_free}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single]
+  rank_until_frozen_gain5:
+    description: rank_until_frozen + sensor gain in [1, 5]; at the beta_I of about -2 that evolved foragers hold (the camera needs it) the floor neuron then still separates light grey (0.62) from dark grey (0.95) (open point 2)
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 5.0]}
+    conditions: [single]
+  rank_until_frozen_gain8_floor_b025:
+    description: "diagnostic, not the paper: the new defaults with Env B's nest floor read as 0.25 instead of 0.5, so at the beta_I of about -2 that evolved robots hold the floor neuron separates the two greys (0.5 against 1.0); tests whether the floor's contrast at the sensor neuron is what keeps robots from reading the environment"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      world: {nest_floor_env_b: 0.25}
+    conditions: [single]
+  rank_until_frozen_gain8_turn:
+    description: the new defaults + a blocked move still turns on the spot (collision_rule undo_translation, open point 5)
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      robot: {collision_rule: undo_translation}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single]
+  rank_until_frozen_gain8_ir_noise01:
+    description: the new defaults + IR noise of +/- 0.01 instead of +/- 0.05, so that the IR signal outweighs the noise out to a 4.5 cm gap instead of 3.9 cm, of the 5 cm range (open point 4)
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      sensors: {ir_noise: 0.01}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single]
+  rank_until_frozen_gain8_red:
+    description: the new defaults + robots start facing the foraging (red) light (open point 8); a robot that has not turned in Phase 1 then sees the red light when it comes on if its start heading is within the camera's 15 degrees (about 2 of 5 robots), a cue that can make clones differ
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, start_heading_towards: foraging_light}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, clonal]
+  rank_until_frozen_gain8_ir_linear:
+    description: the new defaults + IR falling linearly with the gap, (1 - d/5 cm) instead of (1 - d/5 cm)^2, so an IR neuron reads 0.6 instead of 0.36 at a 2 cm gap (open point 3); tests whether the forager's need to feel nest-mates is what holds beta_I high and saturates its floor neuron
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      sensors: {ir_falloff: linear}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single]

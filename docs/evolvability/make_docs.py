@@ -1,6 +1,9 @@
 """Copy the evolvability experiment's summaries from a run folder into docs/evolvability/.
 
-    python docs/evolvability/make_docs.py runs/evo
+    python docs/evolvability/make_docs.py runs/evo [DEST]
+
+DEST (default: this folder) is where the files go, e.g. docs/evolvability/screen_2 for a
+later screen whose run folder no longer holds the earlier runs.
 
 Writes evolvability.csv (one row per run), trajectories.csv (best group's in-run M_bar, every
 5th generation), the figures, table.md (the CSV as a Markdown table) and final_groups.csv
@@ -16,8 +19,9 @@ import shutil
 import sys
 from pathlib import Path
 
-here = Path(__file__).resolve().parent
 src = Path(sys.argv[1])
+here = Path(sys.argv[2]) if len(sys.argv) > 2 else Path(__file__).resolve().parent
+here.mkdir(parents=True, exist_ok=True)
 shutil.copy(src / "evolvability.csv", here / "evolvability.csv")
 for png in src.glob("evolvability*.png"):
     shutil.copy(png, here / png.name)
@@ -59,4 +63,4 @@ for r in rows:
          "M_bar": best["M_bar"], "L_bar": best["L_bar"], "held_out_trials": 240,
          "config": f"{r['variant']} of config/evolvability.yaml"}, indent=1) + "\n")
     shipped += 1
-print(f"docs/evolvability: {len(rows)} runs, {shipped} best groups")
+print(f"{here}: {len(rows)} runs, {shipped} best groups")
