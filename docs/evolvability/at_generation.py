@@ -23,7 +23,6 @@ from taskalloc_ros.evolution.run import load_results
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 
 
-
 def floor_gap(forages_A, forages_B) -> float:
     """The robot's foraging rate in A minus in B, for the robot where it differs most."""
     gap = np.subtract(forages_A, forages_B)

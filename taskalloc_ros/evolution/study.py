@@ -157,6 +157,13 @@ def start_pool_worker(threads: int, parent: int) -> None:
     threading.Thread(target=watch_parent, name="watch-parent", daemon=True).start()
 
 
+def worker_pool(workers: int) -> ProcessPoolExecutor:
+    """Return a pool of `workers` spawned processes sharing the cores, each ending with this one."""
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=start_pool_worker, initargs=(threads, os.getpid()))
+
+
 def pack_folder(folder: Path) -> dict[str, bytes]:
     """Return a folder's files as {name: bytes}, hidden ones (lock, temporaries) left out."""
     if not folder.is_dir():
@@ -195,10 +202,7 @@ Outcome = tuple[StudyRun, dict | None, str | None]  # run, summary, error
 
 def run_local(runs: list[StudyRun], cfg: Config, workers: int, on_done: Callable) -> None:
     """Run the study's runs in a pool of `workers` spawned processes."""
-    threads = max(1, (os.cpu_count() or 1) // workers)
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=start_pool_worker,
-                             initargs=(threads, os.getpid())) as pool:
+    with worker_pool(workers) as pool:
         futures = {pool.submit(run_one, str(run.folder), run_config(cfg, run)): run
                    for run in runs}
         pending = set(futures)

@@ -599,11 +599,10 @@ def postevaluate_study(study_dir: str | Path, overlays: Iterable[str | Path] = (
 
     Return (condition, seed, folder, summary or None, error or None) per run, study order.
     """
-    import multiprocessing
     import os
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import FIRST_COMPLETED, wait
 
-    from taskalloc_ros.evolution.study import start_pool_worker
+    from taskalloc_ros.evolution.study import worker_pool
 
     study_dir = Path(study_dir).resolve()
     say = log or _stderr
@@ -646,10 +645,7 @@ def postevaluate_study(study_dir: str | Path, overlays: Iterable[str | Path] = (
                 except (RunError, ConfigError, OSError, ValueError) as error:
                     done(condition, seed, folder, None, str(error))
         else:
-            threads = max(1, (os.cpu_count() or 1) // workers)
-            context = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(workers, mp_context=context, initializer=start_pool_worker,
-                                     initargs=(threads, os.getpid())) as pool:
+            with worker_pool(workers) as pool:
                 futures = {pool.submit(_pool_job, str(folder), overlays): (condition, seed, folder)
                            for condition, seed, folder in todo}
                 pending = set(futures)
