@@ -54,6 +54,21 @@ def test_lockstep_counts_unattached_robots_as_stalled_without_waiting():
     assert lock.complete and list(lock.stalled_steps) == [0, 1]
 
 
+def test_simulator_names_every_robot_whose_controller_is_gone():
+    from taskalloc_ros.graph.simulation import SimulatorState, TrialSpec
+
+    state = SimulatorState(load_config(overrides={"graph": {"compiled": False}}))
+    state.start(TrialSpec("r", 1, STREAM_DEMO, 0, 0, 0, 0, 0, "A", True), [True] * 5)
+    for robot in (0, 2, 4):
+        state.lockstep.offer(robot, 0, 0.1, 0.1)
+    present = {0, 2, 4}
+    assert state.watch(0.05, 0, 0.1, 2.0, present.__contains__) == ("wait",)
+    assert state.watch(0.15, 0, 0.1, 2.0, lambda r: True) == ("resend", [1, 3])
+    assert state.watch(0.25, 1, 0.1, 2.0, present.__contains__) == (
+        "fault", "robot_1, robot_3: controller gone (no publisher on /robot_1/wheels, "
+                 "/robot_3/wheels) at step 0")
+
+
 def test_respawn_policy_manager_only_when_killed_and_then_resuming():
     from taskalloc_ros.graph.launcher import exit_text, graph_specs, should_respawn
 
@@ -74,8 +89,9 @@ class Killer(threading.Thread):
     """Kill the planned nodes one after the other, each at a random moment after a trial began.
 
     Each kill waits until the previous victim was respawned and a trial started after that
-    (so the graph was whole again), then for a seeded random delay; it stops early once
-    `done` is set. Waits are on events, with a generous overall timeout.
+    (`began`: a /trial/phase message of a trial's step 0, so the graph was whole again and
+    the previous kill's fault was raised), then for a seeded random delay; it stops early
+    once `done` is set. Waits are on events, with a generous overall timeout.
     """
 
     def __init__(self, processes, plan, began, done, timeout_s=240.0):
@@ -137,7 +153,8 @@ def test_killed_controllers_and_simulator_are_respawned_and_the_evaluation_is_ex
     with LiveGraph(cfg, processes=True, private=True) as graph:
         watcher = rclpy.create_node("fault_watcher", context=graph.context)
         watcher.create_subscription(TrialPhase, "/trial/phase",
-                                    lambda m: m.phase and began.set(), qos.PHASE)
+                                    lambda m: m.phase == 1 and m.step == 0 and began.set(),
+                                    qos.PHASE)
         graph.executor.add_node(watcher)
         killer = Killer(graph.processes, plan, began, done)
         killer.start()
@@ -163,14 +180,20 @@ def test_killed_controllers_and_simulator_are_respawned_and_the_evaluation_is_ex
         assert re.search(rf"{kill['node']} \(pid {kill['pid']}\) died \(killed by SIGKILL\); "
                          r"respawning in 0.2 s", err)
         assert re.search(rf"{kill['node']} respawned \(pid \d+, was {kill['pid']}\)", err)
-    # every fault is named in the log with its retry; each victim is named by a fault
+    # every fault is named in the log with its retry, and every kill faulted the trial it hit:
+    # a retry follows it before the next kill. (Which robot a fault names is what the graph
+    # saw first: on a loaded machine a live controller can miss its 0.6 s lease at the same
+    # moment, so the victim is not always the one named.)
     retries = [line for line in err.splitlines() if "retrying the sequence" in line]
     assert len(result.faults) >= len(victims) and len(retries) == len(result.faults)
     for fault, line in zip(result.faults, retries):
         assert fault["faulted"] and fault["fault_reason"] in line
+    ends = [k["time"] for k in killer.kills[1:]] + [math.inf]
+    for kill, end in zip(killer.kills, ends):
+        assert any(kill["time"] <= log_time(line) < end for line in retries), (kill, retries)
     reasons = [f["fault_reason"] for f in result.faults]
-    for victim in set(victims):
-        assert any(victim in reason for reason in reasons), (victim, reasons)
+    named = [v for v in set(victims) if any(v in reason for reason in reasons)]
+    assert named, reasons
     # ... and the result is exact
     assert result.evaluation.records(0) == ref.records(0)
     np.testing.assert_array_equal(result.evaluation.M_bar, ref.M_bar)

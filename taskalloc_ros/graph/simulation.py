@@ -130,9 +130,11 @@ class SimulatorState:
             return ("wait",)
         waiting = self.lockstep.waiting()
         gone = [r for r in waiting if not has_controller(r)]
-        if gone:
-            return ("fault", f"robot_{gone[0]}: controller gone (no publisher on "
-                             f"/robot_{gone[0]}/wheels) at step {self.trial.step}")
+        if gone:  # (every one gone now is named: two can leave the graph together)
+            names = ", ".join(f"robot_{r}" for r in gone)
+            topics = ", ".join(f"/robot_{r}/wheels" for r in gone)
+            return ("fault", f"{names}: controller gone (no publisher on {topics}) "
+                             f"at step {self.trial.step}")
         if elapsed >= step_timeout:
             self.lockstep.time_out()
             fault = self.stall_fault()
