@@ -465,6 +465,54 @@ def test_heading_cos_sin_is_within_two_ulp_and_compiles_to_the_same_bits():
 
 
 @pytest.mark.engine
+def test_arctangent2_and_power_of_ten_are_within_six_ulp_and_compile_to_the_same_bits():
+    from numba import njit
+
+    from taskalloc_ros.core.logistic import power_of_ten
+    from taskalloc_ros.core.trig import arctangent2
+
+    rng = np.random.default_rng(8)
+    points = rng.normal(size=(20000, 2)) * 10.0 ** rng.uniform(-3, 3, size=(20000, 2))
+    points = np.concatenate([points, [[0.0, 1.0], [1.0, 0.0], [0.0, -1.0], [-1.0, 0.0],
+                                      [1.0, 1.0], [-1.0, -1.0], [1e-300, -1.0]]])
+    ours = np.array([arctangent2(y, x) for y, x in points])
+    libm = np.array([math.atan2(y, x) for y, x in points])   # within 1 ulp of the exact angle
+    assert (np.abs(ours - libm) / np.spacing(np.abs(libm))).max() <= 6.0
+    exponents = rng.uniform(-1.0, 1.3, 5000)
+    tens = np.array([power_of_ten(x) for x in exponents])
+    assert (np.abs(tens - 10.0 ** exponents) / np.spacing(10.0 ** exponents)).max() <= 6.0
+
+    @njit
+    def compiled(values, out):
+        for i in range(values.shape[0]):
+            out[i] = arctangent2(values[i, 0], values[i, 1])
+
+    out = np.empty(points.shape[0])
+    compiled(points, out)
+    assert np.array_equal(out, ours)
+
+
+def test_the_model_calls_no_transcendental_function_of_the_c_library(monkeypatch):
+    """sin, cos, tan, atan2, pow and exp of libm (and numpy's vector versions) differ in the
+    last bits between processors: the model must not use them, or a run is not the same run
+    on another machine. With all of them disabled, a trial still draws, decodes and runs."""
+    def refuse(name):
+        def call(*args, **kwargs):
+            raise AssertionError(f"the model called {name}")
+        return call
+
+    for name in ("sin", "cos", "tan", "atan", "atan2", "exp", "pow", "log"):
+        monkeypatch.setattr(math, name, refuse(f"math.{name}"))
+    for name in ("sin", "cos", "tan", "arctan", "arctan2", "exp", "power", "log"):
+        monkeypatch.setattr(np, name, refuse(f"numpy.{name}"))
+    cfg = load_config(overrides={"trial": {"steps": 60, "phase1_steps": 10,
+                                           "phase2_steps_range": [30, 35]}})
+    group = np.random.default_rng(2).uniform(size=(1, 5, N_GENES))
+    result = evaluate_groups(group, cfg, run_seed=3, sequences=["ABA"], engine="core")
+    assert np.isfinite(result.M_bar).all()
+
+
+@pytest.mark.engine
 def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same_bits():
     from decimal import Decimal, localcontext
 

@@ -19,8 +19,6 @@ from taskalloc_ros.postevaluation import shipped as sh
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted((ROOT / "examples" / "groups").glob("*.yaml"))
-CROSS_MACHINE_M_BAR = 0.05  # of 7: a few of the 240 trials ending differently on another host
-CROSS_MACHINE_L_BAR = 0.1
 
 
 def test_examples_groups_holds_at_least_one_group_with_its_genotypes():
@@ -40,15 +38,10 @@ def test_shipped_group_reevaluates_to_its_stated_M_bar_and_L_bar(path):
     assert result.m_ev.shape == (1, 80, 3)
     again = sh.reevaluate(group)                     # on one machine: the same bits every time
     assert np.array_equal(again.m_ev, result.m_ev)
-    # The stated values reproduce to 1e-9 on the machine that shipped them (and on CI's of
-    # 2026-12-15). On another host the multi group came out 0.019 lower (2026-12-17): a trial
-    # goes chaotic on a last-bit difference, most likely glibc's CPU-dispatched atan2/sin/cos
-    # (camera bearing, start placement). Until those are our own functions, as exp, cos and sin
-    # of the engine are, the bound across machines is CROSS_MACHINE_M_BAR.
-    assert abs(result.M_bar[0] - post["M_bar"]) <= CROSS_MACHINE_M_BAR, (
-        f"{path.name}: M_bar {result.M_bar[0]!r} against stated {post['M_bar']!r}")
-    assert abs(result.L_bar[0] - post["L_bar"]) <= CROSS_MACHINE_L_BAR, (
-        f"{path.name}: L_bar {result.L_bar[0]!r} against stated {post['L_bar']!r}")
+    # The same on every machine: the model uses none of the C library's transcendental
+    # functions (test_core_model), whose last bits depend on the processor.
+    assert result.M_bar[0] == pytest.approx(post["M_bar"], abs=1e-9), path.name
+    assert result.L_bar[0] == pytest.approx(post["L_bar"], abs=1e-9), path.name
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])

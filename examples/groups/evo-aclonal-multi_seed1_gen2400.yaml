@@ -21,9 +21,9 @@ postevaluation:
   trials: 240
   engine: batch
   common_random_numbers: true
-  M_bar: 3.331366596613043
-  L_bar: 0.7701265432098765
-  F_bar: 4.101493139822919
+  M_bar: 3.3549620726677905
+  L_bar: 0.7983344907407408
+  F_bar: 4.1532965634085315
 non_default:
   engine.threads: 1
   evolution.condition: multi

@@ -27,7 +27,7 @@ import numpy as np
 
 from .config import Config
 from .jit import jitable_arrays
-from .logistic import sigmoid, sigmoid_rows
+from .logistic import power_of_ten, sigmoid, sigmoid_rows
 from .params import N_MOTOR, N_SENSOR_NEURONS
 
 N_INTER = 5
@@ -72,7 +72,7 @@ def decode_genotype(genes, cfg: Config) -> np.ndarray:
     k_lo, k_hi = ctrnn["gain_range"]
     phys = np.empty(N_DECODED)
     phys[0:90] = w_lo + (w_hi - w_lo) * g[0:90]
-    phys[TAU] = 10.0 ** (t_lo + (t_hi - t_lo) * g[TAU])
+    phys[TAU] = [power_of_ten(x) for x in t_lo + (t_hi - t_lo) * g[TAU]]
     phys[95:102] = b_lo + (b_hi - b_lo) * g[95:102]
     phys[GAIN] = k_lo + (k_hi - k_lo) * g[GAIN]
     phys[DT_OVER_TAU] = float(ctrnn["dt"]) / phys[TAU]

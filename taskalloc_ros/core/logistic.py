@@ -40,10 +40,11 @@ def _exact_tables():
                               for j in range(TABLE_SIZE)])
         step = Decimal(2).ln() / TABLE_SIZE
         step_hi = math.ldexp(math.floor(math.ldexp(float(step), 39)), -39)  # 33 significant bits
-        return fractions, float(1 / step), step_hi, float(step - Decimal(step_hi))
+        return (fractions, float(1 / step), step_hi, float(step - Decimal(step_hi)),
+                float(Decimal(10).ln()))
 
 
-POW2_FRACTIONS, INV_STEP, STEP_HI, STEP_LO = _exact_tables()
+POW2_FRACTIONS, INV_STEP, STEP_HI, STEP_LO, LN10 = _exact_tables()
 # 2^e for every e that e^x needs on the clamped domain (k >> 6 spans about +-1010).
 POW2_MIN_EXPONENT = -1012
 POW2 = np.array([math.ldexp(1.0, e) for e in range(POW2_MIN_EXPONENT, 1012)])
@@ -57,6 +58,11 @@ def exponential(x):
     e_r_minus_1 = r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))))
     scale = POW2_FRACTIONS[k & (TABLE_SIZE - 1)]
     return (scale + scale * e_r_minus_1) * POW2[(k >> TABLE_BITS) - POW2_MIN_EXPONENT]
+
+
+def power_of_ten(x: float) -> float:
+    """Return 10^x for |x| <= 300, as e^(x ln 10) (within 6 ulp; the decay constants tau)."""
+    return exponential(float(x) * LN10)
 
 
 @jitable

@@ -8,6 +8,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .config import Config
+from .trig import cos_sin, tangent
 
 # Raw sensor channels of one robot, in this order: IR0..IR7, floor, then camera sectors 1..3,
 # each (blue, green, red). 18 channels; RobotSensors carries the same values.
@@ -90,12 +91,12 @@ def world_params(cfg: Config) -> WorldParams:
         cycle_s=float(trial["cycle_s"]),
         motor_noise=float(robot["motor_noise"]),
         ir_range=float(sensors["ir_range_cm"]),
-        ir_cos_aperture=math.cos(math.radians(sensors["ir_aperture_deg"])),
+        ir_cos_aperture=cos_sin(math.radians(sensors["ir_aperture_deg"]))[0],
         ir_noise=float(sensors["ir_noise"]),
         ir_linear=int(sensors["ir_falloff"] == "linear"),
         use_ir_table=int(bool(sensors["ir_table_file"])),
-        camera_tan_half=math.tan(math.radians(sensors["camera_field_deg"]) / 2.0),
-        camera_tan_sector=math.tan(math.radians(sensors["camera_field_deg"]) / 6.0),
+        camera_tan_half=tangent(math.radians(sensors["camera_field_deg"]) / 2.0),
+        camera_tan_sector=tangent(math.radians(sensors["camera_field_deg"]) / 6.0),
         camera_range=float(world["camera_range_cm"]),
         foraging_site_radius=float(world["foraging_site_radius_cm"]),
         arena_limit_radius=float(world["arena_limit_radius_cm"]),
@@ -117,8 +118,8 @@ def world_params(cfg: Config) -> WorldParams:
 
 def ir_axes(cfg: Config) -> np.ndarray:
     """Return each IR sensor's axis as a unit vector (cos, sin) in the robot's frame, (8, 2)."""
-    angles = np.radians(np.asarray(cfg["sensors"]["ir_angles_deg"], dtype=np.float64))
-    return np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], axis=1))
+    angles = [math.radians(float(a)) for a in cfg["sensors"]["ir_angles_deg"]]
+    return np.ascontiguousarray([cos_sin(a) for a in angles], dtype=np.float64)
 
 
 def sensor_neuron_table(cfg: Config) -> tuple[np.ndarray, np.ndarray]:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Config
+from .trig import arctangent2, cos_sin
 
 STREAM_EVOLUTION = 0
 STREAM_POSTEVALUATION = 1
@@ -48,6 +49,11 @@ class TrialDraws:
         return self.start_poses.shape[0]
 
 
+def squared(x: float) -> float:
+    """Return x * x (a product: Python's x ** 2 is the C library's pow)."""
+    return x * x
+
+
 def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radius: float,
                    light: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
     """Place robots in distinct random sectors of the nest, heading within ±h of a light.
@@ -73,13 +79,14 @@ def draw_placement(rng: np.random.Generator, cfg: Config, robots: int, nest_radi
             for _attempt in range(200):
                 angle = (sector + rng.uniform()) * width
                 radius = nest_radius * rng.uniform(low, high)
-                x, y = radius * math.cos(angle), radius * math.sin(angle)
-                if all((x - poses[q, 0]) ** 2 + (y - poses[q, 1]) ** 2 >= (2.0 * body) ** 2
+                cos_a, sin_a = cos_sin(angle)
+                x, y = radius * cos_a, radius * sin_a
+                if all(squared(x - poses[q, 0]) + squared(y - poses[q, 1]) >= squared(2.0 * body)
                        for q in range(r)):
                     break
             else:
                 break  # this robot found no room: draw the whole placement again
-            towards_light = math.atan2(target[1] - y, target[0] - x)
+            towards_light = arctangent2(target[1] - y, target[0] - x)
             poses[r] = (x, y, towards_light + rng.uniform(-half, half))
         else:
             return poses
@@ -97,7 +104,8 @@ def draw_trial(rng: np.random.Generator, cfg: Config, robots: int) -> TrialDraws
         bearing = 0.0
     low, high = trial["phase2_steps_range"]
     phase2 = int(env_rng.integers(low, high + 1))
-    light_x, light_y = distance * math.cos(bearing), distance * math.sin(bearing)
+    cos_b, sin_b = cos_sin(bearing)
+    light_x, light_y = distance * cos_b, distance * sin_b
     poses = draw_placement(place_rng, cfg, robots, nest_radius, (light_x, light_y))
     steps = int(trial["steps"])
     ir = cfg["sensors"]["ir_noise"]

@@ -23,6 +23,7 @@ import numpy as np
 from .jit import jitable, jitable_arrays
 
 from .params import CAMERA, FLOOR, N_IR
+from .trig import arctangent2
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -103,7 +104,7 @@ def read_ir(poses, trig, axes, noise, k, p, table, table_meta, out):
             forward = (dx * cos_h + dy * sin_h) * inverse   # obstacle direction, robot frame
             left = (dy * cos_h - dx * sin_h) * inverse
             if p.use_ir_table:
-                bearing = math.atan2(left, forward)
+                bearing = arctangent2(left, forward)
                 for s in range(N_IR):
                     out[r, s] += ir_table_response(gap, bearing, s, table, table_meta)
                 continue

@@ -12,6 +12,13 @@ with pi/2 in three parts (the first two of 33 significant bits, so k times each 
 are below 1e-19 and 3e-18, and the quadrant k mod 4 picking sign and order. Within 2 ulp of
 the exact values for |x| up to 1e5 rad (`test_core_model` checks it); a heading turns at most
 about 0.35 rad per step and is drawn anew at every re-placement, so it stays far inside that.
+
+The same holds across machines: the C library picks its sin, cos and atan2 by the processor
+(glibc has FMA variants), and numpy its vector versions, whose last bits differ; one ulp in a
+start pose or an IR axis sends a trial elsewhere. So every angle the model turns into a
+direction, or back, goes through this module: `cos_sin` and `arctangent2` (start poses, the
+foraging light, IR axes, the camera's sectors, the IR table's bearing), which use only
+additions, multiplications, divisions and square roots, all correctly rounded by IEEE 754.
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ import math
 from decimal import Decimal, localcontext
 from fractions import Fraction
 
-from .jit import jitable_arrays
+from .jit import jitable, jitable_arrays
 
 PI_DIGITS = "3.14159265358979323846264338327950288419716939937510582097494459"
 
@@ -65,3 +72,42 @@ def cos_sin(x):
     if (k & 2) == 2:
         return -cos_x, -sin_x
     return cos_x, sin_x
+
+
+PI = 2.0 * (HALF_PI_1 + HALF_PI_2)   # pi, correctly rounded (the two parts add exactly)
+A3, A5, A7, A9, A11, A13, A15, A17 = (float(Fraction((-1) ** n, 2 * n + 1)) for n in range(1, 9))
+
+
+@jitable
+def arctangent(t):
+    """Return atan t for |t| <= 1 (within 6 ulp).
+
+    Three halvings, atan t = 2 atan(t / (1 + sqrt(1 + t^2))), bring |t| below tan(pi/32),
+    where the Taylor series to t^17 is exact to double precision; then times 8 (exact).
+    """
+    for _ in range(3):
+        t = t / (1.0 + math.sqrt(1.0 + t * t))
+    t2 = t * t
+    return 8.0 * (t + t * t2 * (A3 + t2 * (A5 + t2 * (A7 + t2 * (A9 + t2 * (A11 + t2 * (
+        A13 + t2 * (A15 + t2 * A17))))))))
+
+
+@jitable
+def arctangent2(y, x):
+    """Return the angle of the point (x, y), in [-pi, pi], like math.atan2 (within 6 ulp; -0.0 reads as 0.0)."""
+    ax, ay = abs(x), abs(y)
+    if ax == 0.0 and ay == 0.0:
+        return 0.0
+    if ay <= ax:
+        angle = arctangent(ay / ax)
+    else:
+        angle = (HALF_PI_1 + HALF_PI_2) - arctangent(ax / ay)
+    if x < 0.0:
+        angle = PI - angle
+    return -angle if y < 0.0 else angle
+
+
+def tangent(x: float) -> float:
+    """Return tan x (|x| < pi/2), from `cos_sin`."""
+    c, s = cos_sin(x)
+    return s / c
