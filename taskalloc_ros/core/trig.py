@@ -94,7 +94,7 @@ def arctangent(t):
 
 @jitable
 def arctangent2(y, x):
-    """Return the angle of the point (x, y), in [-pi, pi], like math.atan2 (within 6 ulp; -0.0 reads as 0.0)."""
+    """Return the angle of (x, y) in [-pi, pi], like math.atan2 (within 6 ulp; -0.0 reads as 0)."""
     ax, ay = abs(x), abs(y)
     if ax == 0.0 and ay == 0.0:
         return 0.0
