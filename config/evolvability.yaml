@@ -129,6 +129,21 @@ variants:
       sensors: {ir_noise: 0.01}
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single]
+  rank_until_frozen_gain8_e8:
+    description: "diagnostic (not the paper's E = 4): the new defaults, each group evaluated on 8 t-sequences (24 trials) instead of 4, so the in-run M_bar's noise falls by 1/sqrt(2); does selection noise lose what evolution finds? Twice the evaluations per generation."
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      evaluation: {sequences: [ABA, BAB, ABA, BAB, ABA, BAB, ABA, BAB]}
+    conditions: [single]
+  rank_until_frozen_gain8_elites5:
+    description: "not the paper's single elite: the new defaults with the best 5 groups kept unchanged each generation (evolution.elites 5), so that a team found once survives a generation in which luck puts it below the top instead of being lost; everything else as published. Same evaluations per generation."
+    config:
+      evolution: {selection: rank_proportional, elites: 5}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single]
   rank_until_frozen_gain8_red:
     description: the new defaults + robots start facing the foraging (red) light (open point 8); a robot that has not turned in Phase 1 then sees the red light when it comes on if its start heading is within the camera's 15 degrees (about 2 of 5 robots), a cue that can make clones differ
     config:

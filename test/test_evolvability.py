@@ -117,3 +117,21 @@ def test_sizes_that_do_not_fit_are_refused_before_any_run_starts(tmp_path):
     with pytest.raises(ConfigError, match="archive_best_groups"):
         run_experiment(load_experiment(path), tmp_path / "out", workers=1)
     assert not (tmp_path / "out" / "nothing").exists()
+
+
+def test_every_variant_of_the_shipped_experiment_resolves_to_a_runnable_config(tmp_path):
+    """config/evolvability.yaml: each variant x condition gives a valid config whose algorithm
+    builds (a bad overlay is caught here, not hours into a screen)."""
+    from pathlib import Path
+
+    from taskalloc_ros.evolution.algorithms import make_algorithm
+    from taskalloc_ros.postevaluation.evolvability import experiment_runs, run_config
+
+    path = Path(__file__).resolve().parents[1] / "config" / "evolvability.yaml"
+    experiment = load_experiment(path)
+    runs = experiment_runs(experiment, tmp_path)
+    assert len({r.variant.name for r in runs}) == len(experiment.variants) >= 2
+    for run in runs:
+        cfg = run_config(experiment, run, threads=1)
+        assert cfg["evolution"]["condition"] == run.condition
+        assert make_algorithm(cfg).ask().shape[1:] == (cfg["trial"]["robots"], 103), run.name
