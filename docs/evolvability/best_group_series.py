@@ -34,7 +34,8 @@ environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
 followed = best[int(sys.argv[5]) - 1][int(sys.argv[6])] if len(sys.argv) > 6 else None
 out = csv.writer(sys.stdout)
 out.writerow(["generation", "M_bar", "correct_A", "correct_B", "robot_forages_A",
-              "robot_forages_B", "nearest_to_followed", "its_distance"])
+              "robot_forages_B"] + (["nearest_to_followed", "its_distance"]
+                                    if followed is not None else []))
 for i, generation in enumerate(generations):
     u, tasks = ev.u[i].reshape(-1), ev.tasks[i].reshape(ev.u[i].size, -1)
     rates = [(tasks[environments == e] == TASK_F).mean(axis=0) for e in (0, 1)]
