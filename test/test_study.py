@@ -2,6 +2,8 @@
 
 import importlib.util
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -215,3 +217,22 @@ def test_killed_study_leaves_no_worker_running(tmp_path):
     finally:
         if study.poll() is None:
             study.kill()
+
+
+def test_a_pool_worker_that_imported_numba_first_gets_its_thread_count_and_can_compile():
+    """Spawned workers import numba before their initialiser runs; a cold-cache compile
+    re-reads numba's config and refused the count the initialiser set (fresh machines)."""
+    script = (
+        "import numba, numba.core.config as config\n"
+        "from taskalloc_ros.evolution.study import limit_threads\n"
+        "wanted = config.NUMBA_NUM_THREADS + 1\n"
+        "limit_threads(wanted)\n"
+        "numba.get_num_threads()\n"          # launches the threads
+        "config.reload_config()\n"           # what every compile does first
+        "assert numba.config.NUMBA_NUM_THREADS == wanted, numba.config.NUMBA_NUM_THREADS\n"
+        "print('threads', numba.get_num_threads())\n")
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_NUM_THREADS"}
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("threads ")

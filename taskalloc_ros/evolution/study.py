@@ -136,8 +136,17 @@ def run_one(folder: str, cfg: Config) -> dict:
 
 
 def limit_threads(threads: int) -> None:
-    """Give a pool worker's batch engine this many threads (set before numba is imported)."""
+    """Give this process's batch engine this many threads, before it launches any.
+
+    A spawned worker has imported numba (through the module of its initialiser) before the
+    initialiser runs, so numba read its thread count from an environment without this value.
+    The variable alone would then clash at the first compile, which re-reads the environment
+    and refuses a count that differs from the launched threads': numba's config is re-read here.
+    """
     os.environ["NUMBA_NUM_THREADS"] = str(threads)
+    numba = sys.modules.get("numba")
+    if numba is not None:
+        numba.core.config.reload_config()
 
 
 def start_pool_worker(threads: int, parent: int) -> None:
@@ -157,9 +166,12 @@ def start_pool_worker(threads: int, parent: int) -> None:
     threading.Thread(target=watch_parent, name="watch-parent", daemon=True).start()
 
 
-def worker_pool(workers: int) -> ProcessPoolExecutor:
-    """Return a pool of `workers` spawned processes sharing the cores, each ending with this one."""
-    threads = max(1, (os.cpu_count() or 1) // workers)
+def worker_pool(workers: int, threads: int | None = None) -> ProcessPoolExecutor:
+    """Return a pool of `workers` spawned processes, each ending with this one.
+
+    threads: the batch engine's threads in each worker (default: the cores shared out).
+    """
+    threads = threads or max(1, (os.cpu_count() or 1) // workers)
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
                                initializer=start_pool_worker, initargs=(threads, os.getpid()))
 

@@ -21,9 +21,8 @@ from __future__ import annotations
 
 import csv
 import json
-import multiprocessing
 import os
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping
@@ -35,6 +34,7 @@ from taskalloc_ros.core.config import Config, ConfigError, config_dir, load_conf
 from taskalloc_ros.core.params import TASK_F, TASK_P
 from taskalloc_ros.evolution.algorithms import CONDITIONS, make_algorithm
 from taskalloc_ros.evolution.run import GENERATIONS, RunError, load_results, run_evolution
+from taskalloc_ros.evolution.study import worker_pool
 from taskalloc_ros.storage import write_atomic
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 
@@ -291,10 +291,6 @@ def measure_run(folder: str, cfg: Config, per_type: int) -> dict:
 # --- the experiment ----------------------------------------------------------------------------
 
 
-def _pool_threads(threads: int) -> None:
-    os.environ["NUMBA_NUM_THREADS"] = str(threads)
-
-
 def cached_results(runs: list[ExperimentRun]) -> dict[str, dict]:
     """Return the measured results already in the runs' folders (evolvability.json)."""
     found = {}
@@ -327,9 +323,7 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / EXPERIMENT, Path(experiment.source).read_bytes())
     results: dict[str, dict] = {}
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=_pool_threads,
-                             initargs=(threads,)) as pool:
+    with worker_pool(workers, threads) as pool:
         futures = {pool.submit(measure_run, str(run.folder), configs[run.name],
                                experiment.sequences_per_type): run for run in runs}
         pending = set(futures)
