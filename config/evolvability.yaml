@@ -137,6 +137,15 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
       evaluation: {sequences: [ABA, BAB, ABA, BAB, ABA, BAB, ABA, BAB]}
     conditions: [single]
+  rank_until_frozen_gain8_floor_b025_e8:
+    description: "two diagnostics together, not the paper: Env B's nest floor read as 0.25 (a floor the sensor neuron can tell apart) and 8 t-sequences per evaluation (less selection noise); if evolution then keeps a floor reader and passes the fixed division of labour's ceiling (about 4.5), contrast and noise are what the faithful runs lack"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      world: {nest_floor_env_b: 0.25}
+      evaluation: {sequences: [ABA, BAB, ABA, BAB, ABA, BAB, ABA, BAB]}
+    conditions: [single]
   rank_until_frozen_gain8_elites5:
     description: "not the paper's single elite: the new defaults with the best 5 groups kept unchanged each generation (evolution.elites 5), so that a team found once survives a generation in which luck puts it below the top instead of being lost; everything else as published. Same evaluations per generation."
     config:
