@@ -504,3 +504,29 @@ def test_manager_killed_during_graph_evolution_then_resumed_writes_an_uninterrup
     print(f"\nmanager pid {killed} killed after generation 1 (launch exit 137), relaunched with "
           f"--resume; manager pid {again} killed after generation 3 and respawned; "
           f"{summary['generations']} generations, run files identical to the uninterrupted run")
+
+
+def test_a_renewed_service_client_replaces_the_old_one_everywhere_and_is_answered():
+    """GraphClient.call retries through a new client (a client half-matched with a killed
+    server's successor got no reply for 30 s on a loaded CI machine)."""
+    import rclpy
+    from taskalloc_msgs.srv import Trigger
+
+    from taskalloc_ros.graph import contract as c
+    from taskalloc_ros.graph.session import GraphClient
+
+    with Probe("renew_probe", listen=False) as probe:
+        server = rclpy.create_node("renew_server", context=probe.context)
+        probe.executor.add_node(server)
+        answered = []
+        server.create_service(Trigger, f"/{c.robot_topic(2, c.RESET)}",
+                              lambda request, response: answered.append(1) or response)
+        graph = GraphClient(probe.node, probe.executor, short_config())
+        old = graph.reset[2]
+        fresh = graph.renew(old)
+        assert graph.reset[2] is fresh and fresh is not old and old not in graph.reset
+        assert fresh.srv_name == old.srv_name and fresh.srv_type is Trigger
+        graph.call(graph.reset[2], Trigger.Request(), "reset robot 2")
+        assert answered == [1]
+        start = graph.start
+        assert graph.renew(start) is graph.start and graph.start is not start

@@ -9,6 +9,7 @@ seed tuple (run_seed, stream, generation, draw_sequence, trial) of every trial.
 """
 from __future__ import annotations
 
+import itertools
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -177,11 +178,14 @@ class GraphClient:
         """Call a service, again while no answer comes (every call here is idempotent).
 
         A server that died leaves the graph within the participant lease (config/
-        fastdds_localhost.xml); its respawned successor answers a later attempt. Raises
+        fastdds_localhost.xml); its respawned successor answers a later attempt. From the
+        second unanswered attempt on, each retry goes through a new client: a client matched
+        with a server that was killed can stay half-matched with its successor (requests sent,
+        replies never delivered; seen on a loaded machine after several respawns). Raises
         GraphError after graph.discovery_timeout_s without an answer.
         """
         deadline = time.monotonic() + self.discovery_timeout
-        while True:
+        for attempt in itertools.count():
             left = deadline - time.monotonic()
             if left <= 0 or not spin_until(self.executor, client.service_is_ready, left):
                 raise GraphError(f"{what}: no answer from {client.srv_name} "
@@ -191,6 +195,20 @@ class GraphClient:
                           step_s=0.01):
                 return future.result()
             client.remove_pending_request(future)
+            if attempt >= 1:
+                client = self.renew(client)
+
+    def renew(self, client):
+        """Replace a service client by a new one on the same service (matched afresh)."""
+        fresh = self.node.create_client(client.srv_type, client.srv_name)
+        for clients in (self.genotype, self.reset):
+            clients[:] = [fresh if held is client else held for held in clients]
+        if self.start is client:
+            self.start = fresh
+        if self.reset_sim is client:
+            self.reset_sim = fresh
+        self.node.destroy_client(client)
+        return fresh
 
     def set_group(self, group: np.ndarray) -> None:
         """Load one genotype into each robot's controller (refusals raise GraphError)."""
