@@ -166,12 +166,17 @@ def start_pool_worker(threads: int, parent: int) -> None:
     threading.Thread(target=watch_parent, name="watch-parent", daemon=True).start()
 
 
+def threads_per_worker(workers: int) -> int:
+    """Return the batch engine's threads for each of `workers` processes sharing the cores."""
+    return max(1, (os.cpu_count() or 1) // workers)
+
+
 def worker_pool(workers: int, threads: int | None = None) -> ProcessPoolExecutor:
     """Return a pool of `workers` spawned processes, each ending with this one.
 
-    threads: the batch engine's threads in each worker (default: the cores shared out).
+    threads: the batch engine's threads in each worker (default: threads_per_worker).
     """
-    threads = threads or max(1, (os.cpu_count() or 1) // workers)
+    threads = threads or threads_per_worker(workers)
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
                                initializer=start_pool_worker, initargs=(threads, os.getpid()))
 

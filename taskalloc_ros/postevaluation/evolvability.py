@@ -34,7 +34,7 @@ from taskalloc_ros.core.config import Config, ConfigError, config_dir, load_conf
 from taskalloc_ros.core.params import TASK_F, TASK_P
 from taskalloc_ros.evolution.algorithms import CONDITIONS, make_algorithm
 from taskalloc_ros.evolution.run import GENERATIONS, RunError, load_results, run_evolution
-from taskalloc_ros.evolution.study import worker_pool
+from taskalloc_ros.evolution.study import threads_per_worker, worker_pool
 from taskalloc_ros.storage import write_atomic
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 
@@ -313,7 +313,7 @@ def run_experiment(experiment: Experiment, out: str | Path, *, workers: int | No
     out = Path(out).resolve()
     runs = experiment_runs(experiment, out)
     workers = max(1, min(workers or os.cpu_count() or 1, len(runs)))
-    threads = threads or max(1, (os.cpu_count() or 1) // workers)
+    threads = threads or threads_per_worker(workers)
     configs = {run.name: run_config(experiment, run, threads) for run in runs}
     for name, cfg in configs.items():   # sizes that do not fit: refused before anything runs
         try:
