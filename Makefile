@@ -34,7 +34,7 @@ FAST_TESTS  ?= $(wildcard test/test_core_*.py test/test_config*.py) \
 
 # DDS hygiene for everything started from here (see taskalloc_ros/ros_env.py;
 # test/conftest.py also picks a ROS_DOMAIN_ID of its own for each test run).
-export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= SYSTEM_DEFAULT
 export FASTDDS_DEFAULT_PROFILES_FILE ?= $(CURDIR)/config/fastdds_localhost.xml
 export FASTRTPS_DEFAULT_PROFILES_FILE ?= $(FASTDDS_DEFAULT_PROFILES_FILE)
 

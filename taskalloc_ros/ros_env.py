@@ -3,13 +3,16 @@
 Call :func:`apply_defaults` before ``rclpy`` is imported or initialised (every node and tool
 does). It only sets variables that are not set already:
 
-- ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``: nodes discover only nodes on this machine
-  (ROS 2's default, SUBNET, announces on the network).
 - ``FASTRTPS_DEFAULT_PROFILES_FILE`` (the name Fast DDS 2.x, Jazzy's, reads) and
   ``FASTDDS_DEFAULT_PROFILES_FILE`` (Fast DDS 3.x): the project's Fast DDS profile
-  (``config/fastdds_localhost.xml``): fast initial announcements, which remove the
-  occasional ~2.6 s discovery delay, and a 0.6 s participant lease, so that a node killed
-  without a word leaves the graph within a second.
+  (``config/fastdds_localhost.xml``): one UDP transport on the loopback interface, no shared
+  memory (which does not recover from a SIGKILLed node), fast initial announcements, which
+  remove the occasional ~2.6 s discovery delay, and a 0.6 s participant lease, so that a node
+  killed without a word leaves the graph within a second.
+- ``ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT`` with that profile, so that ROS 2 applies
+  the profile as it is: nodes discover only nodes on this machine, through the profile's
+  loopback transport (ROS 2's LOCALHOST range would add a shared-memory transport of its
+  own). Without a profile: ``LOCALHOST`` (ROS 2's default, SUBNET, announces on the network).
 
 This module must not import rclpy.
 """
@@ -51,12 +54,13 @@ def apply_defaults(environ=None):
     """
     env = os.environ if environ is None else environ
     applied = {}
-    if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):
-        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = applied["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     given = next((env[name] for name in PROFILE_VARIABLES if env.get(name)), None)
     profile = given or fastdds_profile_path()
     if profile is not None:
         for name in PROFILE_VARIABLES:  # one profile under both names
             if not env.get(name):
                 env[name] = applied[name] = str(profile)
+    if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = applied["ROS_AUTOMATIC_DISCOVERY_RANGE"] = (
+            "LOCALHOST" if profile is None else "SYSTEM_DEFAULT")
     return applied

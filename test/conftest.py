@@ -5,7 +5,7 @@ FOUNDATION (issue #2) -- DDS hygiene for the whole test run:
     subprocess inherits it: two test runs on one machine never see each other's nodes.
     The id is derived from the pid and made unique among concurrent runs by holding a lock
     file for the run's lifetime. Set TASKALLOC_TEST_ROS_DOMAIN_ID to force one.
-  * ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the project's Fast DDS profile, as defaults
+  * the project's Fast DDS profile and ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT, as defaults
     (taskalloc_ros.ros_env), also when pytest is run without the Makefile.
   * the `colcon` marker (slow colcon-build test; deselect with -m "not colcon").
 Other sections may be added below; keep this one as it is.

@@ -4,9 +4,13 @@
                                     acknowledges on TOPIC_ack (handshake: matching is
                                     one-sided at first, so keep publishing until heard).
   python dds_peer.py listener TOPIC waits for one RobotSensors, checks it, prints
-                                    RECEIVED ..., then acknowledges for a while.
+                                    RECEIVED ..., then acknowledges for a while, then
+                                    prints the addresses its UDP sockets are bound to.
 Both give up after TIMEOUT seconds (exit code 2).
 """
+import os
+import socket
+import struct
 import sys
 import time
 
@@ -72,7 +76,28 @@ def listener(topic):
     while time.monotonic() < end:
         ack.publish(String(data="ok"))
         rclpy.spin_once(node, timeout_sec=0.05)
+    print(f"UDP_ADDRESSES={','.join(udp_addresses())}", flush=True)
     return 0 if ok else 1
+
+
+def udp_addresses():
+    """Return the IPv4 addresses this process's UDP sockets are bound to (/proc, Linux)."""
+    inodes = set()
+    for fd in os.listdir("/proc/self/fd"):
+        try:
+            target = os.readlink(f"/proc/self/fd/{fd}")
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    addresses = set()
+    with open("/proc/self/net/udp") as table:
+        for line in list(table)[1:]:
+            fields = line.split()
+            if fields[9] in inodes:
+                address = int(fields[1].split(":")[0], 16)
+                addresses.add(socket.inet_ntoa(struct.pack("<I", address)))
+    return sorted(addresses)
 
 
 def main():

@@ -84,11 +84,19 @@ def test_interface_fields_keep_their_names_and_types(path):
     assert _interface(path).get_fields_and_field_types() == EXPECTED_FIELDS[path]
 
 
+def shared_memory_segments():
+    """Return the names of Fast DDS's shared-memory segments on this machine."""
+    shm = Path("/dev/shm")
+    return {p.name for p in shm.glob("fastrtps_*")} if shm.is_dir() else set()
+
+
 def test_message_published_in_one_process_is_received_in_another():
+    """...over the loopback interface only, and without shared memory (the project's profile)."""
     topic = f"/foundation_test_{uuid.uuid4().hex[:8]}"
     peer = str(Path(__file__).with_name("dds_peer.py"))
     env = dict(os.environ)
-    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
+    segments_before = shared_memory_segments()
     listener = subprocess.Popen([sys.executable, peer, "listener", topic], env=env,
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     talker = subprocess.Popen([sys.executable, peer, "talker", topic], env=env,
@@ -104,6 +112,8 @@ def test_message_published_in_one_process_is_received_in_another():
     assert listener.returncode == 0, l_out
     assert "RECEIVED" in l_out and "fields_ok=True" in l_out, l_out
     assert talker.returncode == 0, t_out
+    assert "UDP_ADDRESSES=127.0.0.1\n" in l_out, l_out     # bound to the loopback only
+    assert not shared_memory_segments() - segments_before   # no shared-memory transport
 
 
 def test_each_test_run_has_its_own_ros_domain_id():
@@ -112,12 +122,13 @@ def test_each_test_run_has_its_own_ros_domain_id():
     assert 0 <= domain <= 101 or 215 <= domain <= 232
 
 
-def test_ros_env_confines_to_localhost_and_points_at_fastdds_profile():
+def test_ros_env_confines_to_localhost_and_points_at_fastdds_profile(monkeypatch):
     from taskalloc_ros import ros_env
 
     env = {}
     ros_env.apply_defaults(env)
-    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    # the profile applied as it is (it confines to the loopback itself)
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
     profile = Path(env["FASTDDS_DEFAULT_PROFILES_FILE"])
     assert profile.is_file() and profile.name == "fastdds_localhost.xml"
     # Fast DDS 2.14 (Jazzy) reads FASTRTPS_DEFAULT_PROFILES_FILE only
@@ -128,6 +139,10 @@ def test_ros_env_confines_to_localhost_and_points_at_fastdds_profile():
     assert env == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET",
                    "FASTDDS_DEFAULT_PROFILES_FILE": "/x.xml",
                    "FASTRTPS_DEFAULT_PROFILES_FILE": "/x.xml"}
+    # no profile to be found: ROS 2's own LOCALHOST range confines the nodes
+    monkeypatch.setattr(ros_env, "fastdds_profile_path", lambda: None)
+    env = {}
+    assert ros_env.apply_defaults(env) == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
 
 
 def test_fastdds_profile_has_fast_announcements():
@@ -142,6 +157,13 @@ def test_fastdds_profile_has_fast_announcements():
     # a participant that dies without a word leaves the graph within 0.6 s
     assert disc.findtext("d:leaseDuration/d:sec", namespaces=ns) == "0"
     assert disc.findtext("d:leaseDuration/d:nanosec", namespaces=ns) == "600000000"
+    # one UDP transport on the loopback, and no built-in (shared-memory) transport
+    assert part.findtext("d:rtps/d:useBuiltinTransports", namespaces=ns) == "false"
+    used = part.findtext("d:rtps/d:userTransports/d:transport_id", namespaces=ns)
+    transport = next(t for t in root.find("d:profiles/d:transport_descriptors", ns)
+                     if t.findtext("d:transport_id", namespaces=ns) == used)
+    assert transport.findtext("d:type", namespaces=ns) == "UDPv4"
+    assert transport.findtext("d:interfaceWhiteList/d:address", namespaces=ns) == "127.0.0.1"
 
 
 # ---------------------------------------------------------------------------- packaging
