@@ -206,8 +206,8 @@ trial:
     max: 1.0
   allocation_rule:
     default: majority_with_minority
-    description: "[open point 6] Correct allocation: majority_with_minority = every robot does one task, a majority on the priority task and at least one on the other; majority_only = every robot does one task, a majority on the priority task; majority_with_minority_rest_free = a majority on the priority task and at least one robot on the other, the rest may do neither."
-    choices: [majority_with_minority, majority_only, majority_with_minority_rest_free]
+    description: "[open point 6] Correct allocation: majority_with_minority = every robot does one task, a majority on the priority task and at least one on the other; majority_only = every robot does one task, a majority on the priority task; majority_with_minority_rest_free = a majority on the priority task and at least one robot on the other, the rest may do neither; diagnostic_all_by_floor = not the paper's task, a diagnostic: every robot forages in Env A and patrols in Env B (U = 2 x robots on the right task / R otherwise), so that each robot is scored on reading the floor alone."
+    choices: [majority_with_minority, majority_only, majority_with_minority_rest_free, diagnostic_all_by_floor]
   frozen_robot_scores:
     default: until_frozen
     description: "[open point 12] nothing = a robot frozen at any time in a trial does no task and counts no nest steps in that trial; until_frozen = it stops contributing when it freezes (its nest steps so far and a Phase-2 task completed before freezing stand)."

@@ -168,3 +168,41 @@ variants:
       sensors: {ir_falloff: linear}
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single]
+  rank_until_frozen_gain8_all_by_floor:
+    description: "diagnostic, not the paper's task: the new defaults scored by allocation_rule diagnostic_all_by_floor (every robot must forage in Env A and patrol in Env B), so that no robot needs its nest-mates to do otherwise; can evolution make a robot read the floor at all in this model (sensors, gene ranges, network), with the group task out of the way?"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, allocation_rule: diagnostic_all_by_floor}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [clonal, single]
+  rank_until_frozen_gain8_all_by_floor_b025:
+    description: "two diagnostics together, not the paper: allocation_rule diagnostic_all_by_floor (every robot must forage in Env A and patrol in Env B) with Env B's nest floor read as 0.25, a floor the sensor neuron can tell apart; if clones then learn the floor where they do not at 0.5, the floor's contrast is what stops a robot from reading the environment"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, allocation_rule: diagnostic_all_by_floor}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      world: {nest_floor_env_b: 0.25}
+    conditions: [clonal]
+  rank_until_frozen_gain5_ir_linear:
+    description: "sensor gain in [1, 5] and IR falling linearly with the gap (open points 2 and 3 together): Eq. 1's one gain and one bias then leave all three senses a contrast at the same (g, beta_I), about (5, -2.5): the floor neuron reads 0.5 on light grey against 0.92 on dark grey, an IR neuron 0.56 against 0.08 at a 2 cm gap, the camera 0.92 against 0.08; with gain 8 and the quadratic IR no shared beta_I serves both the IR (best near -1.3) and the floor (best near -6)"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      sensors: {ir_falloff: linear}
+      ctrnn: {gain_range: [1.0, 5.0]}
+    conditions: [single, clonal]
+  rank_until_frozen_gain5_ir_range8:
+    description: "sensor gain in [1, 5] and an IR range of 8 cm instead of 5 (open points 2 and 3 together): quadratic IR reads 0.56 instead of 0.36 at a 2 cm gap, so the IR and the floor have a contrast at the same (g, beta_I)"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      sensors: {ir_range_cm: 8.0}
+      ctrnn: {gain_range: [1.0, 5.0]}
+    conditions: [single, clonal]
+  rank_until_frozen_gain5_wide8:
+    description: "sensor gain in [1, 5] with connection weights and biases in [-8, 8] (open point 2): a bias near -0.75 g (-3.75 at g = 5), where the floor neuron tells the greys apart best (light grey 0.22 against dark grey 0.78 at g = 5), is in range for every gain, and weights of 8 let a network amplify a small contrast (a neuron's slope reaches 2) or hold a choice (bistable neurons)"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
+    conditions: [single]

@@ -95,6 +95,17 @@ def test_rest_free_rule_lets_a_robot_do_neither_task():
     assert allocation_score(0, 2, 5, ENV_B, rest_free) == pytest.approx(0.8)
 
 
+def test_diagnostic_all_by_floor_rule_wants_every_robot_on_the_environment_s_task():
+    rule = allocation_rule_code("diagnostic_all_by_floor")
+    assert rule == 3
+    assert allocation_score(5, 0, 5, ENV_A, rule) == 5.0
+    assert allocation_score(0, 5, 5, ENV_B, rule) == 5.0
+    # no minority wanted: 4 of 5 is wrong, and scores 2 eta / R
+    assert allocation_score(4, 1, 5, ENV_A, rule) == pytest.approx(1.6)
+    assert allocation_score(1, 4, 5, ENV_B, rule) == pytest.approx(1.6)
+    assert allocation_score(0, 5, 5, ENV_A, rule) == 0.0
+
+
 def test_collision_penalty_is_1_with_no_collisions_and_0_4_with_10():
     assert collision_penalty(0, P) == 1.0
     assert collision_penalty(10, P) == pytest.approx(0.4)

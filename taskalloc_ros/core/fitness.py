@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from .jit import jitable, jitable_arrays
 
-from .params import ENV_A, RULE_MAJORITY_ONLY, RULE_REST_FREE, TASK_F, TASK_NONE, TASK_P
+from .params import (ENV_A, RULE_ALL_BY_FLOOR, RULE_MAJORITY_ONLY, RULE_REST_FREE, TASK_F,
+                     TASK_NONE, TASK_P)
 
 M_OPTIMUM = 7.0
 
@@ -32,8 +33,12 @@ def allocation_correct(n_f, n_p, robots, environment, minority_required):
 
     minority_required (trial.allocation_rule): 0 majority_only, 1 majority_with_minority (both:
     every robot does one task), 2 majority_with_minority_rest_free (a majority on the priority
-    task and at least one robot on the other; the rest may do neither).
+    task and at least one robot on the other; the rest may do neither), 3
+    diagnostic_all_by_floor (not the paper's task: every robot forages in Env A and patrols
+    in Env B, so each robot is scored on reading the floor alone).
     """
+    if minority_required == RULE_ALL_BY_FLOOR:
+        return (n_f if environment == ENV_A else n_p) == robots
     if minority_required != RULE_REST_FREE and n_f + n_p != robots:
         return False
     if environment == ENV_A:

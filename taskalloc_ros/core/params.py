@@ -37,10 +37,11 @@ OUT_S1, OUT_S3, OUT_TASK, OUT_FROZEN = 0, 1, 2, 3       # per-robot outputs (...
 
 
 # trial.allocation_rule (open point 6) as the integer the compiled code reads
-RULE_MAJORITY_ONLY, RULE_WITH_MINORITY, RULE_REST_FREE = 0, 1, 2
+RULE_MAJORITY_ONLY, RULE_WITH_MINORITY, RULE_REST_FREE, RULE_ALL_BY_FLOOR = 0, 1, 2, 3
 ALLOCATION_RULES = {"majority_only": RULE_MAJORITY_ONLY,
                     "majority_with_minority": RULE_WITH_MINORITY,
-                    "majority_with_minority_rest_free": RULE_REST_FREE}
+                    "majority_with_minority_rest_free": RULE_REST_FREE,
+                    "diagnostic_all_by_floor": RULE_ALL_BY_FLOOR}
 
 
 def allocation_rule_code(name: str) -> int:
