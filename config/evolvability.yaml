@@ -205,4 +205,4 @@ variants:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
-    conditions: [single]
+    conditions: [single, clonal]
