@@ -281,6 +281,8 @@ Node.__init__ = spy
 rc = mod.main([])
 print("NAME", names[0], "RC", rc)
 """
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    # On a fresh machine the simulator compiles its step functions at start (numba, about a
+    # minute on 2 loaded cores; shut down meanwhile, it still finishes the compile first)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert f"NAME {node} RC 0" in r.stdout, r.stdout + r.stderr
