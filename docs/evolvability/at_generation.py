@@ -29,22 +29,27 @@ def floor_gap(forages_A, forages_B) -> float:
     return round(float(gap[np.argmax(np.abs(gap))]), 3)
 
 
-generation, folders = int(sys.argv[1]), sys.argv[2:]
-out = csv.writer(sys.stdout)
-out.writerow(["run", "generation", "M_bar", "L_bar", "correct_A", "correct_B", "foragers_A",
-              "foragers_B", "robot_forages_A", "robot_forages_B", "floor_gap"])
-for folder in folders:
-    cfg = load_config(f"{folder}/config.yaml")
-    best = load_results(folder)["best_groups"]
-    if best.shape[0] < generation:
-        sys.exit(f"{folder}: has {best.shape[0]} generations, fewer than {generation}")
-    sequences = postevaluation_sequences(40)
-    ev = evaluate_groups(best[generation - 1][None], cfg, run_seed=int(cfg["evolution"]["seed"]),
-                         generation=0, stream=STREAM_POSTEVALUATION, sequences=sequences,
-                         engine="batch")
-    b = behaviour(ev, np.array([ENVIRONMENTS[c] for s in sequences for c in s]))
-    out.writerow([folder, generation, round(float(ev.M_bar[0]), 4), round(float(ev.L_bar[0]), 4),
-                  b["correct_A"], b["correct_B"], b["foragers_A"], b["foragers_B"],
-                  " ".join(f"{v:.2f}" for v in b["robot_forages_A"]),
-                  " ".join(f"{v:.2f}" for v in b["robot_forages_B"]),
-                  floor_gap(b["robot_forages_A"], b["robot_forages_B"])])
+def main():
+    generation, folders = int(sys.argv[1]), sys.argv[2:]
+    out = csv.writer(sys.stdout)
+    out.writerow(["run", "generation", "M_bar", "L_bar", "correct_A", "correct_B", "foragers_A",
+                  "foragers_B", "robot_forages_A", "robot_forages_B", "floor_gap"])
+    for folder in folders:
+        cfg = load_config(f"{folder}/config.yaml")
+        best = load_results(folder)["best_groups"]
+        if best.shape[0] < generation:
+            sys.exit(f"{folder}: has {best.shape[0]} generations, fewer than {generation}")
+        sequences = postevaluation_sequences(40)
+        ev = evaluate_groups(best[generation - 1][None], cfg, run_seed=int(cfg["evolution"]["seed"]),
+                             generation=0, stream=STREAM_POSTEVALUATION, sequences=sequences,
+                             engine="batch")
+        b = behaviour(ev, np.array([ENVIRONMENTS[c] for s in sequences for c in s]))
+        out.writerow([folder, generation, round(float(ev.M_bar[0]), 4), round(float(ev.L_bar[0]), 4),
+                      b["correct_A"], b["correct_B"], b["foragers_A"], b["foragers_B"],
+                      " ".join(f"{v:.2f}" for v in b["robot_forages_A"]),
+                      " ".join(f"{v:.2f}" for v in b["robot_forages_B"]),
+                      floor_gap(b["robot_forages_A"], b["robot_forages_B"])])
+
+
+if __name__ == "__main__":
+    main()

@@ -12,17 +12,17 @@ import csv
 import sys
 from pathlib import Path
 
+from at_generation import floor_gap   # the same gap as at_generation.py's column
 
-def floor_gap(row: dict) -> float:
-    """The row's gap: A rate minus B rate of the robot where the two differ most."""
-    rates_a = [float(v) for v in row["robot_forages_A"].split()]
-    rates_b = [float(v) for v in row["robot_forages_B"].split()]
-    return max((a - b for a, b in zip(rates_a, rates_b)), key=abs)
+
+def rates(row: dict, environment: str) -> list:
+    """A series row's foraging rate of each robot in one environment ('A' or 'B')."""
+    return [float(v) for v in row[f"robot_forages_{environment}"].split()]
 
 
 def summary(path: str) -> list:
     with open(path, newline="") as f:
-        gaps = [floor_gap(row) for row in csv.DictReader(f)]
+        gaps = [floor_gap(rates(row, "A"), rates(row, "B")) for row in csv.DictReader(f)]
     return [Path(path).stem, len(gaps), round(sum(map(abs, gaps)) / len(gaps), 3),
             sum(abs(g) >= 0.3 for g in gaps), round(min(gaps), 2), round(max(gaps), 2)]
 
