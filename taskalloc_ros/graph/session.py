@@ -179,9 +179,10 @@ class GraphClient:
 
         A server that died leaves the graph within the participant lease (config/
         fastdds_localhost.xml); its respawned successor answers a later attempt. From the
-        second unanswered attempt on, each retry goes through a new client: a client matched
-        with a server that was killed can stay half-matched with its successor (requests sent,
-        replies never delivered; seen on a loaded machine after several respawns). Raises
+        second unanswered attempt on, each retry goes through a new client, matched afresh (added
+        when a live controller went unanswered for 30 s after several respawns; the cause
+        found later was Fast DDS's shared memory, which the project's profile no longer uses,
+        so this is now a second line of defence). Raises
         GraphError after graph.discovery_timeout_s without an answer.
         """
         deadline = time.monotonic() + self.discovery_timeout
