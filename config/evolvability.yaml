@@ -206,3 +206,19 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
     conditions: [single, clonal]
+  rank_until_frozen_gain8_floor_swapped:
+    description: "diagnostic, not the paper: the new defaults with the two nest greys swapped (Env A light grey 0.5, Env B dark grey 1.0), so that the majority forages on the lighter floor. A robot that reads the paper's floors the right way without memory must answer the floor non-monotonically (go on white and dark, stay on light grey); the wrong way, or any reading under this swap, is monotone (a single threshold). Tests whether monotonicity is what keeps evolution from the right reading"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
+    conditions: [single, clonal]
+  rank_until_frozen_gain5_wide8_floor_swapped:
+    description: "diagnostic, not the paper: rank_until_frozen_gain5_wide8 (whose robots read the paper's floors the wrong way) with the two nest greys swapped, as rank_until_frozen_gain8_floor_swapped"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
+      world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
+    conditions: [single, clonal]
