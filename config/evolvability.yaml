@@ -120,7 +120,7 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       robot: {collision_rule: undo_translation}
       ctrnn: {gain_range: [1.0, 8.0]}
-    conditions: [single]
+    conditions: [single, clonal]
   rank_until_frozen_gain8_ir_noise01:
     description: the new defaults + IR noise of +/- 0.01 instead of +/- 0.05, so that the IR signal outweighs the noise out to a 4.5 cm gap instead of 3.9 cm, of the 5 cm range (open point 4)
     config:
@@ -128,7 +128,7 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       sensors: {ir_noise: 0.01}
       ctrnn: {gain_range: [1.0, 8.0]}
-    conditions: [single]
+    conditions: [single, clonal]
   rank_until_frozen_gain8_e8:
     description: "diagnostic (not the paper's E = 4): the new defaults, each group evaluated on 8 t-sequences (24 trials) instead of 4, so the in-run M_bar's noise falls by 1/sqrt(2); does selection noise lose what evolution finds? Twice the evaluations per generation."
     config:
@@ -167,7 +167,7 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       sensors: {ir_falloff: linear}
       ctrnn: {gain_range: [1.0, 8.0]}
-    conditions: [single]
+    conditions: [single, clonal]
   rank_until_frozen_gain8_all_by_floor:
     description: "diagnostic, not the paper's task: the new defaults scored by allocation_rule diagnostic_all_by_floor (every robot must forage in Env A and patrol in Env B), so that no robot needs its nest-mates to do otherwise; can evolution make a robot read the floor at all in this model (sensors, gene ranges, network), with the group task out of the way?"
     config:

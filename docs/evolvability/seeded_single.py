@@ -1,7 +1,7 @@
 """Does evo-aclonal-single keep a floor reader once it has one? A run seeded with the reader's team.
 
     python docs/evolvability/seeded_single.py --seeding all|one [--generations 300] \
-        [--reader FILE.npy] [--seed 1] > seeded.csv
+        [--reader FILE.npy] [--seed 1] [--elites 5] > seeded.csv
 
 The paper's evo-aclonal-single (Section 6.2, the new defaults, the shipped group's config) run
 for G generations, but generation 0 holds the team (F, F, X, P1, P2) of reader_search.py,
@@ -9,8 +9,10 @@ with X the hand-built floor reader (hand_reader.py) or a given one: in every gro
 (`--seeding all`, a population that had converged on the team) or in group 0 only, the
 others random (`--seeding one`). Every 20 generations the generation's best group (by its
 in-run score) is post-evaluated on the held-out stream (20 ABA + 20 BAB t-sequences):
-M_bar, the share correct in A and B, each robot's foraging rate in A and B, and how many of
-the population's groups hold a member within 0.02 (mean |gene difference|) of the seeded X.
+M_bar, the share correct in A and B, each robot's foraging rate in A and B, and X's lineage:
+the share of the population's genotypes nearer (mean |gene difference|) to the seeded X than
+to F, P1 and P2 (a mutation moves a genotype by about 0.003; F, P1 and P2 lie about 0.11
+apart, the hand-built X about 0.35 from each), and how many groups hold one of them.
 """
 
 import argparse
@@ -27,7 +29,13 @@ from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATIO
 from taskalloc_ros.evolution.algorithms import make_algorithm
 from taskalloc_ros.postevaluation.evolvability import postevaluation_sequences
 
-NEAR = 0.02
+
+
+def nearest_is_x(genotypes, F, P1, P2, x):
+    """Per genotype (..., genes): whether the seeded X is the nearest of F, P1, P2 and X."""
+    references = np.stack([F, P1, P2, x])
+    distance = np.abs(genotypes[..., None, :] - references).mean(axis=-1)
+    return distance.argmin(axis=-1) == 3
 
 
 def main():
@@ -37,12 +45,15 @@ def main():
     parser.add_argument("--reader", help="X's genes (.npy); default: hand_reader.py's")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--every", type=int, default=20)
+    parser.add_argument("--elites", type=int, help="groups kept unchanged (default: the config's, 1)")
     args = parser.parse_args()
     cfg, F, P1, P2, x, _ = setup()
     if args.reader:
         x = np.load(args.reader)
-    cfg = cfg.with_overrides({"evolution": {"condition": "single", "seed": args.seed}},
-                             source="seeded_single.py")
+    evolution = {"condition": "single", "seed": args.seed}
+    if args.elites is not None:
+        evolution["elites"] = args.elites
+    cfg = cfg.with_overrides({"evolution": evolution}, source="seeded_single.py")
     algorithm = make_algorithm(cfg)
     team = np.stack([F, F, x, P1, P2])
     if args.seeding == "all":
@@ -53,7 +64,8 @@ def main():
     environments = np.array([ENVIRONMENTS[c] for s in held_out for c in s])
     out = csv.writer(sys.stdout)
     out.writerow(["generation", "in_run_M_bar", "M_bar", "correct_A", "correct_B",
-                  "robot_forages_A", "robot_forages_B", "groups_holding_X"])
+                  "robot_forages_A", "robot_forages_B", "X_lineage_share",
+                  "groups_with_X_lineage"])
     for generation in range(args.generations):
         groups = algorithm.ask()
         ev = evaluate_groups(groups, cfg, run_seed=args.seed, generation=generation,
@@ -67,11 +79,12 @@ def main():
                                stream=STREAM_POSTEVALUATION, sequences=held_out, engine="batch")
         u, tasks = post.u[0].reshape(-1), post.tasks[0].reshape(post.u[0].size, -1)
         rates = [(tasks[environments == e] == TASK_F).mean(axis=0) for e in (0, 1)]
-        holding = int((np.abs(groups - x).mean(axis=2) < NEAR).any(axis=1).sum())
+        lineage = nearest_is_x(groups, F, P1, P2, x)
         out.writerow([generation, round(float(ev.M_bar[int(np.argmax(fitness))]), 3),
                       round(float(post.M_bar[0]), 3),
                       *(round(float(np.mean(u[environments == e] == 5.0)), 2) for e in (0, 1)),
-                      *(" ".join(f"{v:.2f}" for v in r) for r in rates), holding])
+                      *(" ".join(f"{v:.2f}" for v in r) for r in rates),
+                      round(float(lineage.mean()), 3), int(lineage.any(axis=1).sum())])
         sys.stdout.flush()
 
 
