@@ -80,7 +80,7 @@ def main():
     parser.add_argument("--patrollers", type=int, nargs=2, required=True)
     parser.add_argument("--start", default="patroller",
                         help="patroller, forager, random, or a .npy of X's genes (103,)")
-    parser.add_argument("--iterations", type=int, default=400)
+    parser.add_argument("--iterations", type=int, default=300)
     parser.add_argument("--sigma", type=float, default=0.15)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--per-type", type=int, default=4)
