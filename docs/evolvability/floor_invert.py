@@ -19,10 +19,10 @@ import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
 from taskalloc_ros.core.ctrnn import CTRNNController
 from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_controllers
-from taskalloc_ros.core.params import FLOOR, TASK_F
+from taskalloc_ros.core.params import FLOOR
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.run import load_results
-from taskalloc_ros.postevaluation.evolvability import postevaluation_sequences
+from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 
 WRONG_WAY = -0.2
 
@@ -51,9 +51,9 @@ def allocation(group, inverted, cfg, seed, sequences):
     ev = evaluate_controllers([controllers], cfg, run_seed=seed, generation=0,
                               stream=STREAM_POSTEVALUATION, sequences=sequences)
     environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
-    u, tasks = ev.u[0].reshape(-1), ev.tasks[0].reshape(ev.u[0].size, -1)
-    correct = [float(np.mean(u[environments == e] == 5.0)) for e in (0, 1)]
-    rates = [(tasks[environments == e] == TASK_F).mean(axis=0) for e in (0, 1)]
+    b = behaviour(ev, environments)
+    correct = [b["correct_A"], b["correct_B"]]
+    rates = [np.array(b["robot_forages_A"]), np.array(b["robot_forages_B"])]
     return float(ev.M_bar[0]), correct, rates
 
 

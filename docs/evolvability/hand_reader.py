@@ -33,6 +33,7 @@ import numpy as np
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.ctrnn import N_GENES, decode_genotype
 from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.logistic import sigmoid
 from taskalloc_ros.core.params import TASK_F, TASK_P
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.postevaluation.evolvability import postevaluation_sequences
@@ -40,6 +41,7 @@ from taskalloc_ros.postevaluation.shipped import find_shipped
 
 SHIPPED = "evo-aclonal-single_seed1_gen2467"
 FORAGER, PATROLLERS = 1, (0, 2)
+X = 2               # X's place in the team (F, F, X, P1, P2)
 IR_FRONT, IR_LEFT, IR_BACK, IR_RIGHT, FLOOR, G_LEFT, G_CENTRE, G_RIGHT, R_LEFT, R_CENTRE, \
     R_RIGHT = range(11)
 INTER = 11          # row of inter-neuron 0 in the (16, 5) weight matrix
@@ -68,10 +70,6 @@ def encode(weights, motor, tau, beta_i, beta_inter, beta_o, gain, cfg) -> np.nda
     return np.clip(genes, 0.0, 1.0)
 
 
-def sigmoid(x):
-    return 1.0 / (1.0 + np.exp(-x))
-
-
 def floor_reader(cfg, d=DESIGN) -> np.ndarray:
     """The hand-built reader's genes (module docstring)."""
     white = sigmoid(-4.0)                      # the floor neuron's rate on white (g = 8, beta_I = -4)
@@ -93,6 +91,18 @@ def floor_reader(cfg, d=DESIGN) -> np.ndarray:
     return encode(w, motor, np.full(5, 0.1), -4.0, beta_inter, d["beta_o"], 8.0, cfg)
 
 
+def team(F, P1, P2, x) -> np.ndarray:
+    """The team (F, F, X, P1, P2): correct in Env A when X forages, in Env B when it patrols."""
+    return np.stack([F, F, x, P1, P2])
+
+
+def wide8(cfg, genotypes):
+    """(cfg with weights and biases in [-8, 8], the same networks as genes of that cfg)."""
+    wider = cfg.with_overrides({"ctrnn": {"weight_range": [-8.0, 8.0],
+                                          "bias_range": [-8.0, 8.0]}}, source="wide8")
+    return wider, team_for(cfg, wider, genotypes)
+
+
 def team_for(cfg_from, cfg_to, genotypes) -> np.ndarray:
     """The same networks (decoded under cfg_from) as genes under cfg_to's ranges."""
     out = []
@@ -103,15 +113,13 @@ def team_for(cfg_from, cfg_to, genotypes) -> np.ndarray:
     return np.array(out)
 
 
-def setup(wide8: bool = False, design: dict | None = None):
+def setup(in_wide8: bool = False, design: dict | None = None):
     """(cfg, F, P1, P2, X): the shipped team and the reader, in the defaults' or [-8, 8] genes."""
     shipped = find_shipped(SHIPPED)
     cfg, group = shipped.cfg, shipped.group
-    if wide8:
-        wider = cfg.with_overrides({"ctrnn": {"weight_range": [-8.0, 8.0],
-                                              "bias_range": [-8.0, 8.0]}}, source="wide8")
-        cfg, group = wider, team_for(cfg, wider, group)
-    x = floor_reader(cfg, design or (DESIGN_WIDE8 if wide8 else DESIGN))
+    if in_wide8:
+        cfg, group = wide8(cfg, group)
+    x = floor_reader(cfg, design or (DESIGN_WIDE8 if in_wide8 else DESIGN))
     return cfg, group[FORAGER], group[PATROLLERS[0]], group[PATROLLERS[1]], x, shipped.seed
 
 
@@ -149,17 +157,17 @@ def main():
     if args.x:
         x = np.load(args.x)
     sequences = postevaluation_sequences(args.per_type)
-    ev = evaluate_groups(np.stack([np.stack([F, F, x, P1, P2]), np.stack([x] * 5)]), cfg,
+    ev = evaluate_groups(np.stack([team(F, P1, P2, x), np.stack([x] * 5)]), cfg,
                          run_seed=seed, generation=0, stream=STREAM_POSTEVALUATION,
                          sequences=sequences, engine="batch")
     environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
     print(f"X: {args.x}" if args.x else f"design: {design}")
-    report("team (F, F, X, P1, P2)", ev, 0, environments, 2)
+    report("team (F, F, X, P1, P2)", ev, 0, environments, X)
     report("five clones of X", ev, 1, environments, slice(None))
     if args.out:
         np.save(args.out, x)
     if args.team_out:
-        np.save(args.team_out, np.stack([F, F, x, P1, P2]))
+        np.save(args.team_out, team(F, P1, P2, x))
 
 
 if __name__ == "__main__":

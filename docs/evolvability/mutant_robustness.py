@@ -20,15 +20,11 @@ import sys
 import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
-from hand_reader import setup
+from hand_reader import X, setup, team
 from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
-from taskalloc_ros.core.params import TASK_F, TASK_P
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.operators import gaussian_mutation
-from taskalloc_ros.postevaluation.evolvability import postevaluation_sequences
-
-X = 2
-
+from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 
 def keeps(parent: str, does: dict) -> bool:
     """Whether a mutant still does what its parent was chosen for."""
@@ -59,7 +55,7 @@ def main():
                                               sigma=float(evolution["mutation_sigma"])))
                  for i in range(args.mutants)]
     sequences = postevaluation_sequences(args.per_type)
-    ev = evaluate_groups(np.stack([np.stack([F, F, x, P1, P2]) for _, _, x in rows]), cfg,
+    ev = evaluate_groups(np.stack([team(F, P1, P2, x) for _, _, x in rows]), cfg,
                          run_seed=run_seed, generation=0, stream=STREAM_POSTEVALUATION,
                          sequences=sequences, engine="batch")
     environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
@@ -68,12 +64,12 @@ def main():
                   "X_forages_B", "X_patrols_A", "X_patrols_B", "keeps_behaviour"])
     summary = {name: [] for name in parents}
     for i, (name, mutant, _) in enumerate(rows):
-        u, tasks = ev.u[i].reshape(-1), ev.tasks[i].reshape(ev.u[i].size, -1)
-        does = {(t, e): float(np.mean(tasks[environments == e, X] == code))
-                for t, code in (("F", TASK_F), ("P", TASK_P)) for e in (0, 1)}
+        b = behaviour(ev, environments, i)
+        does = {(t, e): b[f"robot_{verb}_{letter}"][X]
+                for t, verb in (("F", "forages"), ("P", "patrols")) for e, letter in ((0, "A"), (1, "B"))}
         kept = keeps(name, does)
         out.writerow([name, mutant, round(float(ev.M_bar[i]), 3),
-                      *(round(float(np.mean(u[environments == e] == 5.0)), 2) for e in (0, 1)),
+                      round(b["correct_A"], 2), round(b["correct_B"], 2),
                       *(round(does[t, e], 2) for t in ("F", "P") for e in (0, 1)), int(kept)])
         if mutant >= 0:
             summary[name].append((float(ev.M_bar[i]), kept))

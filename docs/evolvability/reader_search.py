@@ -29,20 +29,12 @@ import numpy as np
 import yaml
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
-from hand_reader import team_for
+from hand_reader import X, team, wide8
 from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
-from taskalloc_ros.core.params import TASK_F
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.operators import gaussian_mutation
-from taskalloc_ros.postevaluation.evolvability import postevaluation_sequences
+from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 from taskalloc_ros.postevaluation.shipped import find_shipped
-
-X = 2  # X's place in the team
-
-
-def team(F, P1, P2, x):
-    return np.stack([F, F, x, P1, P2])
-
 
 def score(groups, cfg, seed, iteration, stream, per_type):
     sequences = postevaluation_sequences(per_type)
@@ -52,11 +44,9 @@ def score(groups, cfg, seed, iteration, stream, per_type):
 
 
 def describe(ev, environments, i=0):
-    u, tasks = ev.u[i].reshape(-1), ev.tasks[i].reshape(ev.u[i].size, -1)
-    correct = [float(np.mean(u[environments == e] == 5.0)) for e in (0, 1)]
-    x_rates = [float(np.mean(tasks[environments == e, X] == TASK_F)) for e in (0, 1)]
-    return (f"M_bar {ev.M_bar[i]:.3f}, correct A {correct[0]:.2f}, B {correct[1]:.2f}, "
-            f"X forages A {x_rates[0]:.2f}, B {x_rates[1]:.2f}")
+    b = behaviour(ev, environments, i)
+    return (f"M_bar {ev.M_bar[i]:.3f}, correct A {b['correct_A']:.2f}, B {b['correct_B']:.2f}, "
+            f"X forages A {b['robot_forages_A'][X]:.2f}, B {b['robot_forages_B'][X]:.2f}")
 
 
 def ideal_bound(F, P1, P2, cfg, seed):
@@ -96,9 +86,7 @@ def main():
     shipped = find_shipped(args.group)
     cfg, group = shipped.cfg, shipped.group
     if args.wide8:
-        wider = cfg.with_overrides({"ctrnn": {"weight_range": [-8.0, 8.0],
-                                              "bias_range": [-8.0, 8.0]}}, source="--wide8")
-        cfg, group = wider, team_for(cfg, wider, group)
+        cfg, group = wide8(cfg, group)
     for item in args.set:
         key, value = item.split("=", 1)
         section, name = key.split(".", 1)

@@ -22,13 +22,12 @@ import sys
 import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
-from hand_reader import setup
+from hand_reader import setup, team
 from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
-from taskalloc_ros.core.params import TASK_F
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution import operators as op
 from taskalloc_ros.evolution.algorithms import EvoAclonalSingle, make_algorithm
-from taskalloc_ros.postevaluation.evolvability import postevaluation_sequences
+from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 
 
 
@@ -81,11 +80,10 @@ def main():
         evolution["elites"] = args.elites
     cfg = cfg.with_overrides({"evolution": evolution}, source="seeded_single.py")
     algorithm = KeptTeams(cfg) if args.kept_teams else make_algorithm(cfg)
-    team = np.stack([F, F, x, P1, P2])
     if args.seeding == "all":
-        algorithm.groups[:] = team
+        algorithm.groups[:] = team(F, P1, P2, x)
     else:
-        algorithm.groups[0] = team
+        algorithm.groups[0] = team(F, P1, P2, x)
     held_out = postevaluation_sequences(20)
     environments = np.array([ENVIRONMENTS[c] for s in held_out for c in s])
     out = csv.writer(sys.stdout)
@@ -103,13 +101,11 @@ def main():
             continue
         post = evaluate_groups(best[None], cfg, run_seed=args.seed, generation=0,
                                stream=STREAM_POSTEVALUATION, sequences=held_out, engine="batch")
-        u, tasks = post.u[0].reshape(-1), post.tasks[0].reshape(post.u[0].size, -1)
-        rates = [(tasks[environments == e] == TASK_F).mean(axis=0) for e in (0, 1)]
+        b = behaviour(post, environments)
         lineage = nearest_is_x(groups, F, P1, P2, x)
         out.writerow([generation, round(float(ev.M_bar[int(np.argmax(fitness))]), 3),
-                      round(float(post.M_bar[0]), 3),
-                      *(round(float(np.mean(u[environments == e] == 5.0)), 2) for e in (0, 1)),
-                      *(" ".join(f"{v:.2f}" for v in r) for r in rates),
+                      round(float(post.M_bar[0]), 3), round(b["correct_A"], 2), round(b["correct_B"], 2),
+                      *(" ".join(f"{v:.2f}" for v in b[f"robot_forages_{e}"]) for e in "AB"),
                       round(float(lineage.mean()), 3), int(lineage.any(axis=1).sum())])
         sys.stdout.flush()
 

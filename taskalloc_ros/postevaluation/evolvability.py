@@ -220,12 +220,13 @@ def first_reaching(values: np.ndarray, threshold: float) -> int | None:
     return int(hits[0]) if hits.size else None
 
 
-def behaviour(evaluation, environments: np.ndarray) -> dict:
-    """Return what group 0 does per environment: correct allocations, foragers, patrollers (the
-    group's mean per trial, and each robot's share of trials), freezes and collisions."""
-    u = evaluation.u[0].reshape(-1)
-    tasks = evaluation.tasks[0].reshape(len(u), -1)
-    frozen = evaluation.frozen[0].reshape(len(u), -1)
+def behaviour(evaluation, environments: np.ndarray, group: int = 0) -> dict:
+    """Return what one group of an evaluation (default the first) does per environment: correct
+    allocations, foragers, patrollers (the group's mean per trial, and each robot's share of
+    trials), freezes and collisions."""
+    u = evaluation.u[group].reshape(-1)
+    tasks = evaluation.tasks[group].reshape(len(u), -1)
+    frozen = evaluation.frozen[group].reshape(len(u), -1)
     out = {}
     for letter, code in (("A", 0), ("B", 1)):
         mask = environments == code
@@ -235,7 +236,7 @@ def behaviour(evaluation, environments: np.ndarray) -> dict:
         out[f"robot_forages_{letter}"] = [float(v) for v in (tasks[mask] == TASK_F).mean(axis=0)]
         out[f"robot_patrols_{letter}"] = [float(v) for v in (tasks[mask] == TASK_P).mean(axis=0)]
     out["frozen_per_trial"] = float(frozen.sum(axis=1).mean())
-    out["collisions_per_trial"] = float(evaluation.collisions[0].mean())
+    out["collisions_per_trial"] = float(evaluation.collisions[group].mean())
     return out
 
 
