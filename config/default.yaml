@@ -89,6 +89,10 @@ sensors:
     default: quadratic
     description: "[open point 3] How an IR reading falls with the gap d between bodies: (1 - d/ir_range)^2 (quadratic) or (1 - d/ir_range) (linear, stronger at mid range)."
     choices: [quadratic, linear]
+  ir_peak:
+    default: 1.0
+    description: "[open point 3] Reading of a robot on a sensor's axis at contact, before the sum is clipped to 1: above 1 the response saturates close up and is stronger over the whole range (2.0: 1.0 up to a 1.5 cm gap on the axis, 0.72 at 2 cm; 1.0: 0.64 at 1 cm, 0.36 at 2 cm), as Evorobot's sampled e-puck/Khepera tables do."
+    min: 0.1
   ir_aperture_deg:
     default: 60.0
     description: "[open point 3] Half-angle of an IR sensor's cone; an obstacle outside it is not seen."

@@ -222,3 +222,33 @@ variants:
       ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
       world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
     conditions: [single, clonal]
+  rank_until_frozen_gain8_no_collision_cost:
+    description: "diagnostic, not the paper: the new defaults with collisions free (P stays 1, no early end for collisions). The clone climb of the sixth screen found clone groups that forage by chance (each robot in about a third of trials) but bump into each other 2.5-3.5 times a trial (P about 0.8); tests whether the cost of contacts is what keeps evo-clonal home"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.0, max_collisions: 100000}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, clonal]
+  rank_until_frozen_gain8_ir_peak2:
+    description: "the new defaults + an IR response twice as strong, saturating close up (sensors.ir_peak 2: 1.0 up to a 1.5 cm gap on a sensor's axis, 0.72 at 2 cm, 0.32 at 3 cm; open point 3), as Evorobot's sampled tables are. The sixth screen: with collisions free, evo-aclonal-single lowers beta_I to -3..-4 (IR no longer needed) and its robots read the floor; with the defaults' weak IR, avoiding contacts needs beta_I near -2.3, where the floor neuron reads 0.84 in Env B against 0.997 in Env A"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0}
+    conditions: [single, clonal, multi]
+  rank_until_frozen_gain8_start_outer:
+    description: "the new defaults + robots start at 50-90 % of the nest radius in their sectors instead of 20-80 % (trial.start_radius_fraction; the paper: 'randomly placed within an area corresponding to a sector of the nest'), so that fewer start within reach of a nest-mate. The sixth screen: 2.92 of a chance-foraging clone group's 3.17 collisions per trial happen in the nest in Phase 1"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, start_radius_fraction: [0.5, 0.9]}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, clonal]
+  rank_until_frozen_gain8_no_collision_cost_e8:
+    description: "diagnostic, not the paper: rank_until_frozen_gain8_no_collision_cost with 8 t-sequences (24 trials) per evaluation instead of 4. There the robots forage by chance and start to read the floor, but the generation's best in-run M_bar (5.01 at 1500) is mostly luck (held-out 3.41); tests whether selection noise is what stops the chance route"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.0, max_collisions: 100000}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      evaluation: {sequences: [ABA, BAB, ABA, BAB, ABA, BAB, ABA, BAB]}
+    conditions: [single]

@@ -15,7 +15,7 @@ from taskalloc_ros.core.model import Model
 from taskalloc_ros.core.params import ENV_A, TASK_F, TASK_NONE, TASK_P, world_params
 from taskalloc_ros.core.randomness import draw_placement
 from taskalloc_ros.core.robot import MOTION_ROWS, MOVE_ROWS, move_group
-from taskalloc_ros.core.sensors import ir_distance_factor
+from taskalloc_ros.core.sensors import ir_distance_factor, read_ir
 from taskalloc_ros.evolution.algorithms import make_algorithm
 
 R = 5
@@ -116,6 +116,25 @@ def test_ir_falloff_quadratic_and_linear_at_half_range():
         p = params(sensors={"ir_falloff": falloff, "ir_range_cm": 5.0, "ir_aperture_deg": 60.0})
         assert ir_distance_factor(2.5, p) * (1.0 - 0.5) == pytest.approx(closeness)
         assert ir_distance_factor(5.0, p) == 0.0
+
+
+def test_ir_peak_scales_the_response_and_the_reading_saturates_at_one():
+    base = params(sensors={"ir_range_cm": 5.0, "ir_aperture_deg": 60.0})
+    strong = params(sensors={"ir_range_cm": 5.0, "ir_aperture_deg": 60.0, "ir_peak": 2.0})
+    for gap in (0.0, 1.0, 2.0, 4.0):
+        assert ir_distance_factor(gap, strong) == pytest.approx(2.0 * ir_distance_factor(gap, base))
+    assert ir_distance_factor(5.0, strong) == 0.0
+    # a robot on IR0's axis at a 1.5 cm gap: 3 x 0.7^2 = 1.47, clipped to 1.0; IR1 (33 degrees off) below 1
+    cfg = load_config(overrides={"sensors": {"ir_noise": 0.0, "ir_peak": 3.0}})
+    m = Model.from_config(cfg)
+    angle = math.radians(float(cfg["sensors"]["ir_angles_deg"][0]))
+    distance = 7.0 + 1.5
+    poses = np.array([[0.0, 0.0, 0.0], [distance * math.cos(angle), distance * math.sin(angle), 0.0]])
+    trig = np.array([[1.0, 0.0], [1.0, 0.0]])
+    out = np.zeros((2, 18))
+    read_ir(poses, trig, m.ir_axes, np.zeros((1, 2, 8)), 0, m.params, m.ir_table, m.ir_table_meta, out)
+    assert out[0, 0] == 1.0
+    assert 0.0 < out[0, 1] < 1.0
 
 
 def test_an_unknown_reading_is_a_config_error_naming_the_key():

@@ -29,6 +29,7 @@ ends; then the same for a group of five clones of X.
 import argparse
 
 import numpy as np
+import yaml
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.ctrnn import N_GENES, decode_genotype
@@ -111,6 +112,15 @@ def team_for(cfg_from, cfg_to, genotypes) -> np.ndarray:
         out.append(encode(phys[0:80], phys[80:90], phys[90:95], phys[95], phys[96:101],
                           phys[101], phys[102], cfg_to))
     return np.array(out)
+
+
+def with_settings(cfg, items):
+    """cfg with each "section.key=value" of items (a script's --set) applied, values as YAML."""
+    for item in items:
+        key, value = item.split("=", 1)
+        section, name = key.split(".", 1)
+        cfg = cfg.with_overrides({section: {name: yaml.safe_load(value)}}, source="--set")
+    return cfg
 
 
 def setup(in_wide8: bool = False, design: dict | None = None):

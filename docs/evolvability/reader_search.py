@@ -26,10 +26,9 @@ import argparse
 
 import cma
 import numpy as np
-import yaml
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
-from hand_reader import X, team, wide8
+from hand_reader import X, team, wide8, with_settings
 from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.operators import gaussian_mutation
@@ -87,10 +86,7 @@ def main():
     cfg, group = shipped.cfg, shipped.group
     if args.wide8:
         cfg, group = wide8(cfg, group)
-    for item in args.set:
-        key, value = item.split("=", 1)
-        section, name = key.split(".", 1)
-        cfg = cfg.with_overrides({section: {name: yaml.safe_load(value)}}, source="--set")
+    cfg = with_settings(cfg, args.set)
     F, P1, P2 = group[args.forager], group[args.patrollers[0]], group[args.patrollers[1]]
     m_ideal, a_ideal, b_ideal = ideal_bound(F, P1, P2, cfg, args.seed)
     print(f"perfect reader's bound: M_bar {m_ideal:.3f}, correct A {a_ideal:.2f}, B {b_ideal:.2f}")

@@ -61,6 +61,7 @@ class WorldParams(NamedTuple):
     ir_cos_aperture: float
     ir_noise: float
     ir_linear: int
+    ir_peak: float
     use_ir_table: int
     camera_tan_half: float
     camera_tan_sector: float
@@ -95,6 +96,7 @@ def world_params(cfg: Config) -> WorldParams:
         ir_cos_aperture=cos_sin(math.radians(sensors["ir_aperture_deg"]))[0],
         ir_noise=float(sensors["ir_noise"]),
         ir_linear=int(sensors["ir_falloff"] == "linear"),
+        ir_peak=float(sensors["ir_peak"]),
         use_ir_table=int(bool(sensors["ir_table_file"])),
         camera_tan_half=tangent(math.radians(sensors["camera_field_deg"]) / 2.0),
         camera_tan_sector=tangent(math.radians(sensors["camera_field_deg"]) / 6.0),

@@ -5,10 +5,10 @@ Functions here are plain Python, run as they are by the reference core and compi
 
 IR model (open point 3): an obstacle (only other robots are obstacles) at gap `gap` between the
 two bodies, seen at angle delta from a sensor's axis, adds
-    (1 - gap / ir_range)^n * (cos(delta) - cos(aperture)) / (1 - cos(aperture))
+    peak * (1 - gap / ir_range)^n * (cos(delta) - cos(aperture)) / (1 - cos(aperture))
 when gap < ir_range and |delta| < aperture (a lobe that is 1 on the axis and 0 at the cone's
-edge; n = 2, or 1 with sensors.ir_falloff: linear); a sensor's reading is the sum clipped to 1,
-plus uniform noise, clipped to [0, 1].
+edge; n = 2, or 1 with sensors.ir_falloff: linear; peak = sensors.ir_peak, 1 by default); a
+sensor's reading is the sum clipped to 1, plus uniform noise, clipped to [0, 1].
 An Evorobot-format sample table can replace the parametric response.
 
 Geometry is done in the robot's frame (forward, left) with unit vectors, so no angle needs a
@@ -39,18 +39,19 @@ def wrap_angle(angle):
 
 @jitable
 def ir_distance_factor(gap, p):
-    """Return (1 - gap / ir_range)^n / (1 - cos(aperture)), or 0 beyond the IR range.
+    """Return peak (1 - gap / ir_range)^n / (1 - cos(aperture)), or 0 beyond the IR range.
 
-    n = 2 (sensors.ir_falloff: quadratic) or 1 (linear).
+    n = 2 (sensors.ir_falloff: quadratic) or 1 (linear); peak = sensors.ir_peak (a product
+    by 1.0 by default, which changes no bit).
     """
     if gap >= p.ir_range:
         return 0.0
     if gap < 0.0:
         gap = 0.0
-    closeness = 1.0 - gap / p.ir_range
+    closeness = p.ir_peak * (1.0 - gap / p.ir_range)
     if p.ir_linear:
         return closeness / (1.0 - p.ir_cos_aperture)
-    return closeness * closeness / (1.0 - p.ir_cos_aperture)
+    return closeness * (1.0 - gap / p.ir_range) / (1.0 - p.ir_cos_aperture)
 
 
 @jitable

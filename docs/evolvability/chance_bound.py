@@ -1,0 +1,66 @@
+"""What can robots that forage by chance score, without any coordination? A bound from eq. 4-6.
+
+    python docs/evolvability/chance_bound.py [--return-share 1.0] > chance_bound.csv
+
+Five robots each forage independently, with probability p_A in Env A and p_B in Env B, and
+patrol otherwise (no robot does neither, no collisions). The number of foragers is then
+binomial, and the expected U_ph2 (eq. 6) follows from the product's own allocation rule
+(`core.fitness.allocation_score`, the config's trial.allocation_rule). Phases 1 and 3 score
+2 x S1 x S3 (eq. 5) with every robot in the nest in Phase 1 and each forager back for
+`--return-share` of Phase 3 (1.0: at once; a forager 100 cm out at full speed needs about 130
+of Phase 3's 255-305 steps, about 0.5). Printed: the best environment-blind p (p_A = p_B),
+the best pair (p_A, p_B), a grid of M_bar for p_A = 0.5 + d, p_B = 0.5 - d, and for
+comparison the team of one forager that always forages and four patrollers (p = 1 for one
+robot, 0 for the others: right in every Env B trial, never in Env A).
+"""
+
+import argparse
+import csv
+import sys
+from math import comb
+
+from taskalloc_ros.core.config import load_config
+from taskalloc_ros.core.fitness import allocation_score
+from taskalloc_ros.core.params import ENV_A, ENV_B, allocation_rule_code
+
+ROBOTS = 5
+
+
+def expected_m(p, environment, rule, return_share):
+    """Expected M_ev of one trial: foragers ~ Binomial(R, p)."""
+    total = 0.0
+    for k in range(ROBOTS + 1):
+        chance = comb(ROBOTS, k) * p ** k * (1 - p) ** (ROBOTS - k)
+        u = allocation_score(k, ROBOTS - k, ROBOTS, environment, rule)
+        nest3 = 1.0 - k * (1.0 - return_share) / ROBOTS
+        total += chance * (2.0 * nest3 + u)
+    return total
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--return-share", type=float, default=1.0)
+    args = parser.parse_args()
+    rule = allocation_rule_code(load_config()["trial"]["allocation_rule"])
+
+    def m_bar(p_a, p_b):
+        return 0.5 * (expected_m(p_a, ENV_A, rule, args.return_share)
+                      + expected_m(p_b, ENV_B, rule, args.return_share))
+
+    grid = [i / 100 for i in range(101)]
+    blind = max((m_bar(p, p), p) for p in grid)
+    best = max((m_bar(a, b), a, b) for a in grid for b in grid)
+    out = csv.writer(sys.stdout)
+    out.writerow(["case", "p_A", "p_B", "M_bar"])
+    out.writerow(["best environment-blind", blind[1], blind[1], round(blind[0], 3)])
+    out.writerow(["best floor-reading", best[1], best[2], round(best[0], 3)])
+    for d in (0.0, 0.05, 0.1, 0.15, 0.2, 0.25):
+        out.writerow([f"0.5 +/- {d}", 0.5 + d, 0.5 - d, round(m_bar(0.5 + d, 0.5 - d), 3)])
+    one_forager = 0.5 * sum(2.0 * (1.0 - (1.0 - args.return_share) / ROBOTS)
+                            + allocation_score(1, ROBOTS - 1, ROBOTS, env, rule)
+                            for env in (ENV_A, ENV_B))
+    out.writerow(["one forager + four patrollers", "", "", round(one_forager, 3)])
+
+
+if __name__ == "__main__":
+    main()
