@@ -228,7 +228,7 @@ variants:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.0, max_collisions: 100000}
       ctrnn: {gain_range: [1.0, 8.0]}
-    conditions: [single, clonal]
+    conditions: [single, clonal, multi]
   rank_until_frozen_gain8_ir_peak2:
     description: "the new defaults + an IR response twice as strong, saturating close up (sensors.ir_peak 2: 1.0 up to a 1.5 cm gap on a sensor's axis, 0.72 at 2 cm, 0.32 at 3 cm; open point 3), as Evorobot's sampled tables are. The sixth screen: with collisions free, evo-aclonal-single lowers beta_I to -3..-4 (IR no longer needed) and its robots read the floor; with the defaults' weak IR, avoiding contacts needs beta_I near -2.3, where the floor neuron reads 0.84 in Env B against 0.997 in Env A"
     config:
@@ -251,4 +251,11 @@ variants:
       trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.0, max_collisions: 100000}
       ctrnn: {gain_range: [1.0, 8.0]}
       evaluation: {sequences: [ABA, BAB, ABA, BAB, ABA, BAB, ABA, BAB]}
+    conditions: [single]
+  rank_until_frozen_gain8_half_collision_cost:
+    description: "diagnostic, not the paper: the new defaults with each collision costing half (P = 1 - 0.03 c, the trial still ends after 10). Between the defaults and rank_until_frozen_gain8_no_collision_cost, whose robots read the floor: how much of the contacts' cost keeps them from it"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.03}
+      ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single]
