@@ -23,10 +23,10 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from hand_reader import FORAGER, PATROLLERS, SHIPPED, with_settings
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from reader_search import mutation_search
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.params import TASK_F
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
-from taskalloc_ros.evolution.operators import gaussian_mutation
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 from taskalloc_ros.postevaluation.shipped import find_shipped
 
@@ -39,13 +39,13 @@ def clones(genes):
 
 def score(genotypes, cfg, seed, iteration, stream, per_type):
     sequences = postevaluation_sequences(per_type)
-    ev = evaluate_groups(np.stack([clones(g) for g in genotypes]), cfg, run_seed=seed,
-                         generation=iteration, stream=stream, sequences=sequences, engine="batch")
-    return ev, np.array([ENVIRONMENTS[c] for s in sequences for c in s])
+    return evaluate_groups(np.stack([clones(g) for g in genotypes]), cfg, run_seed=seed,
+                           generation=iteration, stream=stream, sequences=sequences, engine="batch")
 
 
 def describe(genes, cfg, seed):
-    ev, environments = score([genes], cfg, seed, 0, STREAM_POSTEVALUATION, 40)
+    ev = score([genes], cfg, seed, 0, STREAM_POSTEVALUATION, 40)
+    environments = ev.environments
     b = behaviour(ev, environments)
     tasks = ev.tasks[0].reshape(environments.size, -1)
     counts = {letter: np.bincount((tasks[environments == code] == TASK_F).sum(axis=1),
@@ -77,23 +77,13 @@ def main():
     parent = starts[args.start] if args.start in starts else np.load(args.start)
     print(f"start ({args.start}) clones, held-out (E = 80): {describe(parent, cfg, args.seed)}",
           flush=True)
-    rng = np.random.default_rng(args.seed)
-    evolution = cfg["evolution"]
-    kept = 0
-    for iteration in range(1, args.iterations + 1):
-        mutants = [gaussian_mutation(parent, rng, probability=float(evolution["mutation_probability"]),
-                                     sigma=float(evolution["mutation_sigma"]))
-                   for _ in range(args.mutants)]
-        ev, _ = score([parent] + mutants, cfg, args.seed, iteration, STREAM_EVOLUTION, args.per_type)
-        m = np.asarray(ev.M_bar)
-        best = int(m.argmax())
-        kept += best == 0
-        parent = ([parent] + mutants)[best]
-        if iteration % 20 == 0:
-            print(f"iteration {iteration}: parent {m[0]:.3f}, best mutant {m[1:].max():.3f}, "
-                  f"mean mutant {m[1:].mean():.3f}, parent kept {kept} of {iteration}", flush=True)
+
+    def held_out_check(iteration, genes):
         if iteration % 100 == 0:
-            print(f"  held-out at {iteration}: {describe(parent, cfg, args.seed)}", flush=True)
+            print(f"  held-out at {iteration}: {describe(genes, cfg, args.seed)}", flush=True)
+
+    [(_, parent)] = mutation_search(parent, args, lambda xs, it: np.asarray(score(
+        xs, cfg, args.seed, it, STREAM_EVOLUTION, args.per_type).M_bar), cfg, held_out_check)
     print(f"final parent clones, held-out (E = 80): {describe(parent, cfg, args.seed)}")
     if args.out:
         np.save(args.out, parent)

@@ -18,7 +18,7 @@ import numpy as np
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
 from taskalloc_ros.core.ctrnn import CTRNNController
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_controllers
+from taskalloc_ros.core.evaluate import evaluate_controllers
 from taskalloc_ros.core.params import FLOOR
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.run import load_results
@@ -50,8 +50,7 @@ def allocation(group, inverted, cfg, seed, sequences):
                    for r, genes in enumerate(group)]
     ev = evaluate_controllers([controllers], cfg, run_seed=seed, generation=0,
                               stream=STREAM_POSTEVALUATION, sequences=sequences)
-    environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
-    b = behaviour(ev, environments)
+    b = behaviour(ev, ev.environments)
     correct = [b["correct_A"], b["correct_B"]]
     rates = [np.array(b["robot_forages_A"]), np.array(b["robot_forages_B"])]
     return float(ev.M_bar[0]), correct, rates

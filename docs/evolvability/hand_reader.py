@@ -33,7 +33,7 @@ import yaml
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.ctrnn import N_GENES, decode_genotype
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.logistic import sigmoid
 from taskalloc_ros.core.params import TASK_F, TASK_P
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
@@ -170,10 +170,9 @@ def main():
     ev = evaluate_groups(np.stack([team(F, P1, P2, x), np.stack([x] * 5)]), cfg,
                          run_seed=seed, generation=0, stream=STREAM_POSTEVALUATION,
                          sequences=sequences, engine="batch")
-    environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
     print(f"X: {args.x}" if args.x else f"design: {design}")
-    report("team (F, F, X, P1, P2)", ev, 0, environments, X)
-    report("five clones of X", ev, 1, environments, slice(None))
+    report("team (F, F, X, P1, P2)", ev, 0, ev.environments, X)
+    report("five clones of X", ev, 1, ev.environments, slice(None))
     if args.out:
         np.save(args.out, x)
     if args.team_out:

@@ -21,7 +21,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from hand_reader import X, setup, team
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.operators import gaussian_mutation
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
@@ -58,13 +58,12 @@ def main():
     ev = evaluate_groups(np.stack([team(F, P1, P2, x) for _, _, x in rows]), cfg,
                          run_seed=run_seed, generation=0, stream=STREAM_POSTEVALUATION,
                          sequences=sequences, engine="batch")
-    environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
     out = csv.writer(sys.stdout)
     out.writerow(["parent", "mutant", "M_bar", "correct_A", "correct_B", "X_forages_A",
                   "X_forages_B", "X_patrols_A", "X_patrols_B", "keeps_behaviour"])
     summary = {name: [] for name in parents}
     for i, (name, mutant, _) in enumerate(rows):
-        b = behaviour(ev, environments, i)
+        b = behaviour(ev, ev.environments, i)
         does = {(t, e): b[f"robot_{verb}_{letter}"][X]
                 for t, verb in (("F", "forages"), ("P", "patrols")) for e, letter in ((0, "A"), (1, "B"))}
         kept = keeps(name, does)

@@ -29,7 +29,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from hand_reader import X, team, wide8, with_settings
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.operators import gaussian_mutation
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
@@ -39,11 +39,11 @@ def score(groups, cfg, seed, iteration, stream, per_type):
     sequences = postevaluation_sequences(per_type)
     ev = evaluate_groups(np.asarray(groups), cfg, run_seed=seed, generation=iteration, stream=stream,
                          sequences=sequences, engine="batch")
-    return ev, np.array([ENVIRONMENTS[c] for s in sequences for c in s])
+    return ev
 
 
-def describe(ev, environments, i=0):
-    b = behaviour(ev, environments, i)
+def describe(ev, i=0):
+    b = behaviour(ev, ev.environments, i)
     return (f"M_bar {ev.M_bar[i]:.3f}, correct A {b['correct_A']:.2f}, B {b['correct_B']:.2f}, "
             f"X forages A {b['robot_forages_A'][X]:.2f}, B {b['robot_forages_B'][X]:.2f}")
 
@@ -54,8 +54,8 @@ def ideal_bound(F, P1, P2, cfg, seed):
     Env A trials of (F, F, F, P1, P2) with Env B trials of (F, F, P1, P1, P2): a perfect reader,
     as far as F and P behave as they do beside it (the sequences' carried-over poses aside).
     """
-    ev, environments = score([team(F, P1, P2, F), team(F, P1, P2, P1)], cfg, seed, 0,
-                             STREAM_POSTEVALUATION, 40)
+    ev = score([team(F, P1, P2, F), team(F, P1, P2, P1)], cfg, seed, 0, STREAM_POSTEVALUATION, 40)
+    environments = ev.environments
     m, u = ev.m_ev.reshape(2, -1), ev.u.reshape(2, -1)
     a, b = environments == 0, environments == 1
     return (float((m[0][a].sum() + m[1][b].sum()) / environments.size),
@@ -91,20 +91,20 @@ def main():
     m_ideal, a_ideal, b_ideal = ideal_bound(F, P1, P2, cfg, args.seed)
     print(f"perfect reader's bound: M_bar {m_ideal:.3f}, correct A {a_ideal:.2f}, B {b_ideal:.2f}")
     for name, x in (("X = F", F), ("X = P1", P1)):
-        ev, env = score([team(F, P1, P2, x)], cfg, args.seed, 0, STREAM_POSTEVALUATION, 40)
-        print(f"{name}: {describe(ev, env)}")
+        ev = score([team(F, P1, P2, x)], cfg, args.seed, 0, STREAM_POSTEVALUATION, 40)
+        print(f"{name}: {describe(ev)}")
     starts = {"patroller": P1, "forager": F, "random": np.random.default_rng(args.seed).random(F.size)}
     x0 = starts[args.start] if args.start in starts else np.load(args.start)
     if args.start not in starts:
-        ev, env = score([team(F, P1, P2, x0)], cfg, args.seed, 0, STREAM_POSTEVALUATION, 40)
-        print(f"X = {args.start}: {describe(ev, env)}")
+        ev = score([team(F, P1, P2, x0)], cfg, args.seed, 0, STREAM_POSTEVALUATION, 40)
+        print(f"X = {args.start}: {describe(ev)}")
     search = cma_search if args.search == "cma" else mutation_search
     finals = search(x0, args, lambda xs, it: np.asarray(score(
         [team(F, P1, P2, x) for x in xs], cfg, args.seed, it, STREAM_EVOLUTION,
-        args.per_type)[0].M_bar), cfg)
+        args.per_type).M_bar), cfg)
     for name, x in finals:
-        ev, env = score([team(F, P1, P2, x)], cfg, args.seed, 0, STREAM_POSTEVALUATION, 40)
-        print(f"{name}, held-out (E = 80): {describe(ev, env)}")
+        ev = score([team(F, P1, P2, x)], cfg, args.seed, 0, STREAM_POSTEVALUATION, 40)
+        print(f"{name}, held-out (E = 80): {describe(ev)}")
     if args.out:
         np.save(args.out, finals[-1][1])
 
@@ -126,9 +126,12 @@ def cma_search(x0, args, scores, cfg):
     return [("CMA mean", np.clip(es.mean, 0, 1)), ("best scored", best_x)]
 
 
-def mutation_search(x0, args, scores, cfg):
+def mutation_search(x0, args, scores, cfg, on_iteration=None):
     """(1 + lambda) climb with the paper's mutation; the parent is re-scored every iteration
-    on the same new trials as its mutants, and the best of them becomes the next parent."""
+    on the same new trials as its mutants, and the best of them becomes the next parent.
+
+    on_iteration(iteration, parent), if given, is called after each iteration (and its
+    progress line)."""
     rng = np.random.default_rng(args.seed)
     evolution = cfg["evolution"]
     parent, kept = x0, 0
@@ -143,6 +146,8 @@ def mutation_search(x0, args, scores, cfg):
         if iteration % 20 == 0:
             print(f"iteration {iteration}: parent {m[0]:.3f}, best mutant {m[1:].max():.3f}, "
                   f"mean mutant {m[1:].mean():.3f}, parent kept {kept} of {iteration}", flush=True)
+        if on_iteration is not None:
+            on_iteration(iteration, parent)
     return [("final parent", parent)]
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from hand_reader import SHIPPED, with_settings
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.algorithms import make_algorithm
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
@@ -44,7 +44,6 @@ def main():
     algorithm = make_algorithm(cfg)
     algorithm.genotypes[:] = np.load(args.start)
     held_out = postevaluation_sequences(20)
-    environments = np.array([ENVIRONMENTS[c] for s in held_out for c in s])
     out = csv.writer(sys.stdout)
     out.writerow(["generation", "in_run_M_bar", "mean_in_run_M_bar", "M_bar", "correct_A",
                   "correct_B", "foragers_A", "foragers_B", "collisions_per_trial"])
@@ -58,7 +57,7 @@ def main():
             continue
         post = evaluate_groups(groups[best][None], cfg, run_seed=args.seed, generation=0,
                                stream=STREAM_POSTEVALUATION, sequences=held_out, engine="batch")
-        b = behaviour(post, environments)
+        b = behaviour(post, post.environments)
         out.writerow([generation, round(float(ev.M_bar[best]), 3), round(float(ev.M_bar.mean()), 3),
                       round(float(post.M_bar[0]), 3), round(b["correct_A"], 2),
                       round(b["correct_B"], 2), round(b["foragers_A"], 2),

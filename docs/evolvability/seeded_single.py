@@ -23,7 +23,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from hand_reader import setup, team
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution import operators as op
 from taskalloc_ros.evolution.algorithms import EvoAclonalSingle, make_algorithm
@@ -85,7 +85,6 @@ def main():
     else:
         algorithm.groups[0] = team(F, P1, P2, x)
     held_out = postevaluation_sequences(20)
-    environments = np.array([ENVIRONMENTS[c] for s in held_out for c in s])
     out = csv.writer(sys.stdout)
     out.writerow(["generation", "in_run_M_bar", "M_bar", "correct_A", "correct_B",
                   "robot_forages_A", "robot_forages_B", "X_lineage_share",
@@ -101,7 +100,7 @@ def main():
             continue
         post = evaluate_groups(best[None], cfg, run_seed=args.seed, generation=0,
                                stream=STREAM_POSTEVALUATION, sequences=held_out, engine="batch")
-        b = behaviour(post, environments)
+        b = behaviour(post, post.environments)
         lineage = nearest_is_x(groups, F, P1, P2, x)
         out.writerow([generation, round(float(ev.M_bar[int(np.argmax(fitness))]), 3),
                       round(float(post.M_bar[0]), 3), round(b["correct_A"], 2), round(b["correct_B"], 2),

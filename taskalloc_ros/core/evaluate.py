@@ -76,16 +76,17 @@ class GroupEvaluation:
     s3: np.ndarray          # (G, S, V, R)
     tasks: np.ndarray       # (G, S, V, R) task codes
     frozen: np.ndarray      # (G, S, V, R) bool
+    environments: np.ndarray = field(init=False)  # (S * V,) environment code of each trial
     M_bar: np.ndarray = field(init=False)
     L_bar: np.ndarray = field(init=False)
     F_bar: np.ndarray = field(init=False)
 
     def __post_init__(self):
         groups = self.m_ev.shape[0]
-        envs = np.array([ENVIRONMENTS[ch] for s in self.sequences for ch in s])
+        self.environments = np.array([ENVIRONMENTS[ch] for s in self.sequences for ch in s])
         trials = self.tasks.reshape(groups, -1, self.tasks.shape[-1])
         self.M_bar = np.array([M_bar(self.m_ev[g]) for g in range(groups)])
-        self.L_bar = np.array([L_bar(trials[g], envs) for g in range(groups)])
+        self.L_bar = np.array([L_bar(trials[g], self.environments) for g in range(groups)])
         self.F_bar = np.array([F_bar(m, l_bar) for m, l_bar in zip(self.M_bar, self.L_bar)])
 
     @property

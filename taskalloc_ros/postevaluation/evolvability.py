@@ -259,7 +259,7 @@ def floor_reading(group: np.ndarray, cfg: Config) -> list[dict]:
 
 def postevaluate_final(folder: Path, cfg: Config, per_type: int) -> dict:
     """Return the final generation's best group post-evaluated on the held-out stream."""
-    from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+    from taskalloc_ros.core.evaluate import evaluate_groups
     from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 
     best = load_results(folder)["best_groups"]
@@ -267,9 +267,8 @@ def postevaluate_final(folder: Path, cfg: Config, per_type: int) -> dict:
     evaluation = evaluate_groups(best[-1:], cfg, run_seed=int(cfg["evolution"]["seed"]),
                                  generation=0, stream=STREAM_POSTEVALUATION,
                                  sequences=sequences, engine="batch")
-    environments = np.array([ENVIRONMENTS[ch] for s in sequences for ch in s])
     return {"generation": len(best) - 1, "M_bar": float(evaluation.M_bar[0]),
-            "L_bar": float(evaluation.L_bar[0]), **behaviour(evaluation, environments),
+            "L_bar": float(evaluation.L_bar[0]), **behaviour(evaluation, evaluation.environments),
             "robots": floor_reading(best[-1], cfg)}
 
 

@@ -242,7 +242,7 @@ def floor_weights(genes, cfg: Config) -> list[float]:
 
 def environment_behaviour(group: np.ndarray, cfg: Config, per_type: int = PER_TYPE) -> dict:
     """Return the group's held-out M_bar, L_bar and what it (and each robot) does in A and B."""
-    from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+    from taskalloc_ros.core.evaluate import evaluate_groups
     from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 
     sequences = postevaluation_sequences(per_type)
@@ -251,7 +251,7 @@ def environment_behaviour(group: np.ndarray, cfg: Config, per_type: int = PER_TY
     evaluation = evaluate_groups(group[None], cfg, run_seed=int(cfg["evolution"]["seed"]),
                                  generation=0, stream=STREAM_POSTEVALUATION,
                                  sequences=sequences, engine="batch")
-    environments = np.array([ENVIRONMENTS[ch] for s in sequences for ch in s])
+    environments = evaluation.environments
     return {"sequences_per_type": per_type, "trials": int(environments.size),
             "stream": int(STREAM_POSTEVALUATION), "run_seed": int(cfg["evolution"]["seed"]),
             "M_bar": float(evaluation.M_bar[0]), "L_bar": float(evaluation.L_bar[0]),
