@@ -26,7 +26,7 @@ MSG_FILES   := $(MSG_SRC)/CMakeLists.txt $(MSG_SRC)/package.xml \
 REPLAY_GROUP ?=
 MAIN_JOB    ?= $(VENV)/bin/taskalloc run $(if $(REPLAY_GROUP),--replay-group $(REPLAY_GROUP))
 BENCH_JOB   ?= $(VENV)/bin/taskalloc bench
-PYTEST_ARGS ?= -q
+PYTEST_ARGS ?= -q --durations=15
 LINT_PATHS  := taskalloc_ros test setup.py launch
 # No DDS, no numba compile (tests marked `engine` are left out): under a minute.
 FAST_TESTS  ?= $(wildcard test/test_core_*.py test/test_config*.py) \

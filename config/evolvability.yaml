@@ -259,3 +259,17 @@ variants:
       trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.03}
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single]
+  rank_until_frozen_gain8_per_group:
+    description: "the new defaults + evo-aclonal-single and -multi breed each new group from two groups selected once for it (evolution.team_formation per_group; Section 6.2's 'this process is repeated to form the new groups' read per group), so a new team is a resample of one good team's members instead of five draws from five teams. The fifth screen: a team that reads the floor does not survive recomposition, and kept whole it reaches 5.2-5.35"
+    config:
+      evolution: {selection: rank_proportional, team_formation: per_group}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, multi]
+  rank_until_frozen_gain8_kept_teams:
+    description: "diagnostic, not the paper: the new defaults with teams inherited whole in evo-aclonal-single and -multi (evolution.team_formation kept_teams: member r of a new group from member r of a chosen group, crossed with member r of a second). Seeded with a floor reader's team it kept the reader (fifth screen); tests whether, unseeded, team-level inheritance finds groups that allocate"
+    config:
+      evolution: {selection: rank_proportional, team_formation: kept_teams}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, multi]

@@ -172,6 +172,63 @@ def test_reevaluate_asks_parents_and_offspring_and_uses_the_fresh_scores():
     assert algorithm.evaluations() == 60 + 120
 
 
+# --- evolution.team_formation ----------------------------------------------------------
+
+
+def single_generation(formation, crossover=0.0):
+    """One generation of evo-aclonal-single where only groups 7 and 3 score (truncation 2), so
+    every parent is a member of one of them; member r of group g has genes g/100 + r/1000, so a
+    child's first gene tells which group and place it came from."""
+    algorithm = make_algorithm(load_config(overrides={"evolution": {
+        "condition": "single", "seed": 3, "team_formation": formation, "truncation": 2,
+        "crossover_probability": crossover, "mutation_probability": 0.0}}))
+    n, robots, genes = algorithm.ask().shape
+    origin = np.arange(n)[:, None] / 100 + np.arange(robots)[None, :] / 1000
+    algorithm.groups = np.repeat(origin[:, :, None], genes, axis=2)
+    M_bar = np.zeros(n)
+    M_bar[7], M_bar[3] = 5.0, 4.0
+    algorithm.tell(M_bar, np.zeros(n))
+    children = algorithm.ask()[1:]      # the elite is group 7 unchanged
+    return np.round(children[..., 0] * 100, 6) // 1, np.round(children[..., 0] * 1000) % 10
+
+
+@pytest.mark.parametrize("formation", ["recomposed", "per_group", "kept_teams"])
+def test_every_team_formation_breeds_from_the_best_groups_only(formation):
+    group, _ = single_generation(formation)
+    assert set(np.unique(group)) == {3.0, 7.0}
+
+
+def test_kept_teams_keep_each_member_in_its_place_and_recomposed_mixes_them():
+    _, place = single_generation("kept_teams")
+    assert np.array_equal(place, np.broadcast_to(np.arange(5), place.shape))
+    _, recomposed = single_generation("recomposed")
+    assert not np.array_equal(recomposed, place)
+
+
+def test_per_group_draws_each_new_group_from_one_parent_group_and_recomposed_from_several():
+    # without crossover a child is a copy of a member of its first parent group
+    per_group, _ = single_generation("per_group")
+    assert np.all(per_group == per_group[:, :1])
+    recomposed, _ = single_generation("recomposed")
+    assert np.any(recomposed != recomposed[:, :1])
+
+
+def test_multi_breeds_with_the_same_team_formations():
+    def offspring_places(formation):
+        algorithm = make_algorithm(load_config(overrides={"evolution": {
+            "condition": "multi", "seed": 3, "team_formation": formation,
+            "crossover_probability": 0.0, "mutation_probability": 0.0}}))
+        n, robots, genes = algorithm.ask().shape
+        origin = np.arange(n)[:, None] / 100 + np.arange(robots)[None, :] / 1000
+        algorithm.offspring = np.repeat(origin[:, :, None], genes, axis=2)
+        algorithm.tell(np.linspace(0, 7, n), np.linspace(1, 0, n))
+        return np.round(algorithm.ask()[..., 0] * 1000) % 10
+
+    places = offspring_places("kept_teams")
+    assert np.array_equal(places, np.broadcast_to(np.arange(5), places.shape))
+    assert not np.array_equal(offspring_places("recomposed"), places)
+
+
 def test_model_from_config_carries_the_readings():
     model = Model.from_config(load_config(overrides={
         "trial": {"frozen_robot_scores": "until_frozen"},

@@ -11,7 +11,9 @@ binomial, and the expected U_ph2 (eq. 6) follows from the product's own allocati
 of Phase 3's 255-305 steps, about 0.5). Printed: the best environment-blind p (p_A = p_B),
 the best pair (p_A, p_B), a grid of M_bar for p_A = 0.5 + d, p_B = 0.5 - d, and for
 comparison the team of one forager that always forages and four patrollers (p = 1 for one
-robot, 0 for the others: right in every Env B trial, never in Env A).
+robot, 0 for the others: right in every Env B trial, never in Env A), and the teams on the
+way from it to allocation: one or two foragers, k floor readers (forage in Env A, patrol in
+Env B) and patrollers (`--teams`), which shows what each reader adds.
 """
 
 import argparse
@@ -40,6 +42,8 @@ def expected_m(p, environment, rule, return_share):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--return-share", type=float, default=1.0)
+    parser.add_argument("--teams", action="store_true",
+                        help="also the teams of one or two foragers, k readers and patrollers")
     args = parser.parse_args()
     rule = allocation_rule_code(load_config()["trial"]["allocation_rule"])
 
@@ -60,6 +64,16 @@ def main():
                             + allocation_score(1, ROBOTS - 1, ROBOTS, env, rule)
                             for env in (ENV_A, ENV_B))
     out.writerow(["one forager + four patrollers", "", "", round(one_forager, 3)])
+    if args.teams:
+        for fixed in (1, 2):
+            for readers in range(ROBOTS - fixed + 1):
+                foragers = {ENV_A: fixed + readers, ENV_B: fixed}
+                m = 0.5 * sum(2.0 * (1.0 - foragers[env] * (1.0 - args.return_share) / ROBOTS)
+                              + allocation_score(foragers[env], ROBOTS - foragers[env], ROBOTS,
+                                                 env, rule)
+                              for env in (ENV_A, ENV_B))
+                out.writerow([f"{fixed} foragers + {readers} readers + "
+                              f"{ROBOTS - fixed - readers} patrollers", "", "", round(m, 3)])
 
 
 if __name__ == "__main__":

@@ -25,8 +25,7 @@ import taskalloc_ros  # noqa: F401  (registers the engines)
 from hand_reader import setup, team
 from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
-from taskalloc_ros.evolution import operators as op
-from taskalloc_ros.evolution.algorithms import EvoAclonalSingle, make_algorithm
+from taskalloc_ros.evolution.algorithms import make_algorithm
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
 
 
@@ -38,29 +37,6 @@ def nearest_is_x(genotypes, F, P1, P2, x):
     return distance.argmin(axis=-1) == 3
 
 
-class KeptTeams(EvoAclonalSingle):
-    """A diagnostic, not Section 6.2: each new group is one roulette-chosen group, every member
-    reproduced in its own place (crossover with the same place of a second chosen group), so
-    teams are inherited whole instead of recomposed from random members."""
-
-    def _tell(self, M_bar, L_bar):
-        fitness = M_bar + L_bar
-        told = self._told(self.groups.copy(), M_bar, L_bar, fitness=fitness)
-        elite, best, weights = self._parents(fitness)
-
-        def chosen() -> int:
-            return int(best[op.roulette_wheel(weights, self.rng)])
-
-        children = [self.groups[i].copy() for i in elite]
-        while len(children) < self.n_groups:
-            group, other = chosen(), chosen()
-            children.append(np.stack([
-                self.variation.child(self.groups[group, r], lambda r=r, o=other: self.groups[o, r],
-                                     self.rng) for r in range(self.robots)]))
-        self.groups = np.stack(children)
-        return told
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeding", choices=["all", "one"], required=True)
@@ -70,7 +46,8 @@ def main():
     parser.add_argument("--every", type=int, default=20)
     parser.add_argument("--elites", type=int, help="groups kept unchanged (default: the config's, 1)")
     parser.add_argument("--kept-teams", action="store_true",
-                        help="diagnostic: teams inherited whole (KeptTeams), not recomposed")
+                        help="diagnostic: teams inherited whole (evolution.team_formation "
+                             "kept_teams), not recomposed")
     args = parser.parse_args()
     cfg, F, P1, P2, x, _ = setup()
     if args.reader:
@@ -78,8 +55,10 @@ def main():
     evolution = {"condition": "single", "seed": args.seed}
     if args.elites is not None:
         evolution["elites"] = args.elites
+    if args.kept_teams:
+        evolution["team_formation"] = "kept_teams"
     cfg = cfg.with_overrides({"evolution": evolution}, source="seeded_single.py")
-    algorithm = KeptTeams(cfg) if args.kept_teams else make_algorithm(cfg)
+    algorithm = make_algorithm(cfg)
     if args.seeding == "all":
         algorithm.groups[:] = team(F, P1, P2, x)
     else:

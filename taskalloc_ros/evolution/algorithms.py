@@ -194,6 +194,40 @@ class Algorithm:
         raise NotImplementedError
 
 
+def new_team(formation: str, groups: np.ndarray, parent_group, variation: Variation,
+             rng: np.random.Generator) -> np.ndarray:
+    """Return one new heterogeneous group (R, genes) bred from `groups` (evolution.team_formation).
+
+    `parent_group()` selects one old group (roulette wheel in evo-aclonal-single, a binary
+    tournament in evo-aclonal-multi) and returns its index.
+    - recomposed (Sections 6.2 and 6.3 as written): each new genotype from a random member of
+      a group selected for it alone (crossed with a random member of another);
+    - per_group: two groups selected once for the new group; each of its genotypes from a
+      random member of the first (crossed with a random member of the second);
+    - kept_teams (a diagnostic): member r from member r of the first group (crossed with
+      member r of the second), so teams are inherited whole.
+    """
+    robots = groups.shape[1]
+
+    def member(group: int) -> np.ndarray:
+        return groups[group, int(rng.integers(robots))]
+
+    if formation == "recomposed":
+        def pick() -> np.ndarray:
+            return member(parent_group())
+
+        return np.stack([variation.child(pick(), pick, rng) for _ in range(robots)])
+    first, second = parent_group(), parent_group()
+    if formation == "per_group":
+        return np.stack([variation.child(member(first), lambda: member(second), rng)
+                         for _ in range(robots)])
+    if formation == "kept_teams":
+        return np.stack([variation.child(groups[first, r], lambda r=r: groups[second, r], rng)
+                         for r in range(robots)])
+    raise ConfigError(f"evolution.team_formation: {formation!r} is not one of "
+                      "['recomposed', 'per_group', 'kept_teams']")
+
+
 class _Truncated(Algorithm):
     """Shared by clonal and single: elitism plus selection among the best `truncation`."""
 
@@ -284,6 +318,7 @@ class EvoAclonalSingle(_Truncated):
 
     def __init__(self, cfg: Mapping):
         super().__init__(cfg)
+        self.team_formation = str(cfg["evolution"]["team_formation"])
         self.groups = op.random_genotypes(self.rng, (self.n_groups, self.robots, self.genes))
 
     def _pending(self) -> np.ndarray:
@@ -294,14 +329,13 @@ class EvoAclonalSingle(_Truncated):
         told = self._told(self.groups.copy(), M_bar, L_bar, fitness=fitness)
         elite, best, weights = self._parents(fitness)
 
-        def pick() -> np.ndarray:
-            group = best[op.roulette_wheel(weights, self.rng)]
-            return self.groups[group, int(self.rng.integers(self.robots))]
+        def parent_group() -> int:
+            return int(best[op.roulette_wheel(weights, self.rng)])
 
         children = [self.groups[i].copy() for i in elite]
         while len(children) < self.n_groups:
-            members = [self.variation.child(pick(), pick, self.rng) for _ in range(self.robots)]
-            children.append(np.stack(members))
+            children.append(new_team(self.team_formation, self.groups, parent_group,
+                                     self.variation, self.rng))
         self.groups = np.stack(children)
         return told
 
@@ -321,6 +355,7 @@ class EvoAclonalMulti(Algorithm):
     def __init__(self, cfg: Mapping):
         super().__init__(cfg)
         self.reevaluate_parents = cfg["evolution"]["multi_parent_scores"] == "reevaluate"
+        self.team_formation = str(cfg["evolution"]["team_formation"])
         shape = (self.n_groups, self.robots, self.genes)
         self.offspring = op.random_genotypes(self.rng, shape)
         self.parents = np.empty((0, self.robots, self.genes))
@@ -376,15 +411,13 @@ class EvoAclonalMulti(Algorithm):
         )
 
     def _breed(self) -> np.ndarray:
-        def pick() -> np.ndarray:
-            group = op.binary_tournament(self.parent_rank, self.parent_crowding, self.rng)
-            return self.parents[group, int(self.rng.integers(self.robots))]
+        def parent_group() -> int:
+            return int(op.binary_tournament(self.parent_rank, self.parent_crowding, self.rng))
 
-        children = [
-            self.variation.child(pick(), pick, self.rng)
-            for _ in range(self.n_groups * self.robots)
-        ]
-        return np.stack(children).reshape(self.n_groups, self.robots, self.genes)
+        return np.stack([
+            new_team(self.team_formation, self.parents, parent_group, self.variation, self.rng)
+            for _ in range(self.n_groups)
+        ])
 
     def _arrays(self) -> dict[str, np.ndarray]:
         return {
