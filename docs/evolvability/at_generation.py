@@ -17,7 +17,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.run import load_results
 from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
@@ -43,7 +43,7 @@ def main():
         ev = evaluate_groups(best[generation - 1][None], cfg, run_seed=int(cfg["evolution"]["seed"]),
                              generation=0, stream=STREAM_POSTEVALUATION, sequences=sequences,
                              engine="batch")
-        b = behaviour(ev, np.array([ENVIRONMENTS[c] for s in sequences for c in s]))
+        b = behaviour(ev)
         out.writerow([folder, generation, round(float(ev.M_bar[0]), 4), round(float(ev.L_bar[0]), 4),
                       b["correct_A"], b["correct_B"], b["foragers_A"], b["foragers_B"],
                       " ".join(f"{v:.2f}" for v in b["robot_forages_A"]),

@@ -16,7 +16,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.params import TASK_F
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.run import load_results
@@ -30,7 +30,7 @@ sequences = postevaluation_sequences(20)
 ev = evaluate_groups(best[[g - 1 for g in generations]], cfg,
                      run_seed=int(cfg["evolution"]["seed"]), generation=0,
                      stream=STREAM_POSTEVALUATION, sequences=sequences, engine="batch")
-environments = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
+environments = ev.environments
 followed = best[int(sys.argv[5]) - 1][int(sys.argv[6])] if len(sys.argv) > 6 else None
 out = csv.writer(sys.stdout)
 out.writerow(["generation", "M_bar", "correct_A", "correct_B", "robot_forages_A",

@@ -18,7 +18,7 @@ import numpy as np
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
 from taskalloc_ros.core.ctrnn import BETA_I, GAIN, decode_genotype
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.logistic import sigmoid
 from taskalloc_ros.core.params import TASK_F
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
@@ -37,9 +37,9 @@ genes = np.linspace(0.0, 1.0, args.values)
 groups = np.repeat(best[None], len(genes), axis=0)
 groups[:, args.robot, BETA_I] = genes
 sequences = ["ABA"] * args.per_type + ["BAB"] * args.per_type
-envs = np.array([ENVIRONMENTS[c] for s in sequences for c in s])
 ev = evaluate_groups(groups, cfg, run_seed=int(cfg["evolution"]["seed"]), generation=0,
                      stream=STREAM_POSTEVALUATION, sequences=sequences, engine="batch")
+envs = ev.environments
 out = csv.writer(sys.stdout)
 out.writerow(["robot", "evolved_beta_I", "beta_I", "gain", "floor_rate_outside", "floor_rate_B",
               "floor_rate_A", "M_bar", "M_ev_A", "M_ev_B", "correct_A", "correct_B",

@@ -46,7 +46,7 @@ def score(genotypes, cfg, seed, iteration, stream, per_type):
 def describe(genes, cfg, seed):
     ev = score([genes], cfg, seed, 0, STREAM_POSTEVALUATION, 40)
     environments = ev.environments
-    b = behaviour(ev, environments)
+    b = behaviour(ev)
     tasks = ev.tasks[0].reshape(environments.size, -1)
     counts = {letter: np.bincount((tasks[environments == code] == TASK_F).sum(axis=1),
                                   minlength=ROBOTS + 1).tolist()

@@ -20,7 +20,7 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import ENVIRONMENTS, evaluate_groups
+from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.params import TASK_F
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.run import load_results
@@ -55,7 +55,8 @@ def group(candidate):
     return np.stack([F, candidate, candidate, P1, P2])
 
 
-def describe(ev, k, envs):
+def describe(ev, k):
+    envs = ev.environments
     tasks = ev.tasks[k].reshape(-1, 5)
     u = ev.u[k].reshape(-1)
     return (f"M {ev.M_bar[k]:.2f} X forages A {(tasks[envs == 0][:, 1:3] == TASK_F).mean():.2f} "
@@ -64,7 +65,6 @@ def describe(ev, k, envs):
 
 
 short = ["ABA"] * 10 + ["BAB"] * 10
-envs = np.array([ENVIRONMENTS[c] for s in short for c in s])
 for it in range(args.iterations):
     candidates = [x]
     for _ in range(39):
@@ -76,8 +76,8 @@ for it in range(args.iterations):
                          stream=STREAM_EVOLUTION, sequences=short, engine="batch")
     k = int(np.argmax(ev.M_bar))
     x = candidates[k]
-    print(f"iteration {it:2d}: best {describe(ev, k, envs)} (incumbent M {ev.M_bar[0]:.2f})",
+    print(f"iteration {it:2d}: best {describe(ev, k)} (incumbent M {ev.M_bar[0]:.2f})",
           flush=True)
 ev = evaluate_groups(group(x)[None], cfg, run_seed=1, generation=0, stream=STREAM_POSTEVALUATION,
                      sequences=sequences, engine="batch")
-print("held-out, E = 80:", describe(ev, 0, np.array([ENVIRONMENTS[c] for s in sequences for c in s])))
+print("held-out, E = 80:", describe(ev, 0))

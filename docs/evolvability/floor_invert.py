@@ -50,7 +50,7 @@ def allocation(group, inverted, cfg, seed, sequences):
                    for r, genes in enumerate(group)]
     ev = evaluate_controllers([controllers], cfg, run_seed=seed, generation=0,
                               stream=STREAM_POSTEVALUATION, sequences=sequences)
-    b = behaviour(ev, ev.environments)
+    b = behaviour(ev)
     correct = [b["correct_A"], b["correct_B"]]
     rates = [np.array(b["robot_forages_A"]), np.array(b["robot_forages_B"])]
     return float(ev.M_bar[0]), correct, rates

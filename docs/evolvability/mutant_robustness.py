@@ -63,7 +63,7 @@ def main():
                   "X_forages_B", "X_patrols_A", "X_patrols_B", "keeps_behaviour"])
     summary = {name: [] for name in parents}
     for i, (name, mutant, _) in enumerate(rows):
-        b = behaviour(ev, ev.environments, i)
+        b = behaviour(ev, i)
         does = {(t, e): b[f"robot_{verb}_{letter}"][X]
                 for t, verb in (("F", "forages"), ("P", "patrols")) for e, letter in ((0, "A"), (1, "B"))}
         kept = keeps(name, does)

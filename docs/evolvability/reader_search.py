@@ -43,7 +43,7 @@ def score(groups, cfg, seed, iteration, stream, per_type):
 
 
 def describe(ev, i=0):
-    b = behaviour(ev, ev.environments, i)
+    b = behaviour(ev, i)
     return (f"M_bar {ev.M_bar[i]:.3f}, correct A {b['correct_A']:.2f}, B {b['correct_B']:.2f}, "
             f"X forages A {b['robot_forages_A'][X]:.2f}, B {b['robot_forages_B'][X]:.2f}")
 

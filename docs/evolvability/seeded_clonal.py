@@ -57,7 +57,7 @@ def main():
             continue
         post = evaluate_groups(groups[best][None], cfg, run_seed=args.seed, generation=0,
                                stream=STREAM_POSTEVALUATION, sequences=held_out, engine="batch")
-        b = behaviour(post, post.environments)
+        b = behaviour(post)
         out.writerow([generation, round(float(ev.M_bar[best]), 3), round(float(ev.M_bar.mean()), 3),
                       round(float(post.M_bar[0]), 3), round(b["correct_A"], 2),
                       round(b["correct_B"], 2), round(b["foragers_A"], 2),

@@ -79,7 +79,7 @@ def main():
             continue
         post = evaluate_groups(best[None], cfg, run_seed=args.seed, generation=0,
                                stream=STREAM_POSTEVALUATION, sequences=held_out, engine="batch")
-        b = behaviour(post, post.environments)
+        b = behaviour(post)
         lineage = nearest_is_x(groups, F, P1, P2, x)
         out.writerow([generation, round(float(ev.M_bar[int(np.argmax(fitness))]), 3),
                       round(float(post.M_bar[0]), 3), round(b["correct_A"], 2), round(b["correct_B"], 2),

@@ -220,7 +220,7 @@ def first_reaching(values: np.ndarray, threshold: float) -> int | None:
     return int(hits[0]) if hits.size else None
 
 
-def behaviour(evaluation, environments: np.ndarray, group: int = 0) -> dict:
+def behaviour(evaluation, group: int = 0) -> dict:
     """Return what one group of an evaluation (default the first) does per environment: correct
     allocations, foragers, patrollers (the group's mean per trial, and each robot's share of
     trials), freezes and collisions."""
@@ -229,7 +229,7 @@ def behaviour(evaluation, environments: np.ndarray, group: int = 0) -> dict:
     frozen = evaluation.frozen[group].reshape(len(u), -1)
     out = {}
     for letter, code in (("A", 0), ("B", 1)):
-        mask = environments == code
+        mask = evaluation.environments == code
         out[f"correct_{letter}"] = float(np.mean(u[mask] == 5.0))
         out[f"foragers_{letter}"] = float(np.mean((tasks[mask] == TASK_F).sum(axis=1)))
         out[f"patrollers_{letter}"] = float(np.mean((tasks[mask] == TASK_P).sum(axis=1)))
@@ -268,7 +268,7 @@ def postevaluate_final(folder: Path, cfg: Config, per_type: int) -> dict:
                                  generation=0, stream=STREAM_POSTEVALUATION,
                                  sequences=sequences, engine="batch")
     return {"generation": len(best) - 1, "M_bar": float(evaluation.M_bar[0]),
-            "L_bar": float(evaluation.L_bar[0]), **behaviour(evaluation, evaluation.environments),
+            "L_bar": float(evaluation.L_bar[0]), **behaviour(evaluation),
             "robots": floor_reading(best[-1], cfg)}
 
 

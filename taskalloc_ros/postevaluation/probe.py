@@ -255,7 +255,7 @@ def environment_behaviour(group: np.ndarray, cfg: Config, per_type: int = PER_TY
     return {"sequences_per_type": per_type, "trials": int(environments.size),
             "stream": int(STREAM_POSTEVALUATION), "run_seed": int(cfg["evolution"]["seed"]),
             "M_bar": float(evaluation.M_bar[0]), "L_bar": float(evaluation.L_bar[0]),
-            **behaviour(evaluation, environments)}
+            **behaviour(evaluation)}
 
 
 # --- the whole probe -----------------------------------------------------------------------------
