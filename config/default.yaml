@@ -216,6 +216,10 @@ trial:
     default: until_frozen
     description: "[open point 12] nothing = a robot frozen at any time in a trial does no task and counts no nest steps in that trial; until_frozen = it stops contributing when it freezes (its nest steps so far and a Phase-2 task completed before freezing stand)."
     choices: [nothing, until_frozen]
+  forager_phase3:
+    default: counted
+    description: "counted = eq. 5 as written: a robot's Phase-3 nest steps count wherever it spent Phase 2; diagnostic_excused = not the paper, a diagnostic: a robot on task F counts as in the nest for all of Phase 3, so that foraging costs no way back (the eighth screen asks whether the cost of a forager's return is what keeps evolution from teams with two foragers and a floor reader)."
+    choices: [counted, diagnostic_excused]
   robots:
     default: 5
     description: Robots per group R.

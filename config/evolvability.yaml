@@ -273,3 +273,34 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single, multi]
+  rank_until_frozen_gain5_wide8_ir_peak2_turn:
+    description: "eighth screen, every contact lever at once in faithful readings: sensor gain in [1, 5] with weights and biases in [-8, 8] (open point 2: beta_I near -0.75 g, where the floor neuron tells the greys apart, is in range for every gain), an IR response twice as strong (sensors.ir_peak 2, open point 3: Evorobot's sampled tables are strong close up, so IR still registers at that beta_I: 0.46 at a 2 cm gap for g = 5, beta_I = -3.75) and a blocked move that still turns (open point 5), so that avoiding nest-mates no longer needs the low sensor threshold that saturates the floor (sixth screen)"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      robot: {collision_rule: undo_translation}
+      sensors: {ir_peak: 2.0}
+      ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
+    conditions: [single, multi, clonal]
+  rank_until_frozen_gain8_foragers_excused:
+    description: "diagnostic, not the paper: the new defaults with a forager counted as in the nest for all of Phase 3 (trial.forager_phase3 diagnostic_excused). Evolved foragers wait at the red light until Phase 3 and are home for 45 % of it, a cost of 0.22 of M_ev each, so a second forager gains less in Env A (+0.4 of U) than it costs in both environments and evolution leaves the team in which one floor reader would make Env A right (seventh screen). Tests whether, with the way back free, evolution keeps two foragers and finds the reader"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, forager_phase3: diagnostic_excused}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, multi]
+  rank_until_frozen_gain8_foragers_excused_kept_teams:
+    description: "two diagnostics together, not the paper: a forager's way back free (trial.forager_phase3 diagnostic_excused) and teams inherited whole (evolution.team_formation kept_teams), the two obstacles the fifth to eighth screens found between the evolved one-forager team and a team that allocates (a second forager costs more than it adds; recomposition loses a reader's team). Tests whether with both out of the way evolution finds the floor reader"
+    config:
+      evolution: {selection: rank_proportional, team_formation: kept_teams}
+      trial: {frozen_robot_scores: until_frozen, forager_phase3: diagnostic_excused}
+      ctrnn: {gain_range: [1.0, 8.0]}
+    conditions: [single, multi]
+  rank_until_frozen_gain8_foragers_excused_floor_swapped:
+    description: "two diagnostics together, not the paper: a forager's way back free (trial.forager_phase3 diagnostic_excused) and the nest greys swapped (Env A light grey 0.5, Env B dark grey 1.0). With the way back free, evo-aclonal-single's robots read the floor, the wrong way (each forages more on light grey; eighth screen): a robot whose urge to leave falls as the floor reading rises (white outside, where a forager must keep going, reads lowest) forages more on light grey than on dark, whichever environment that is. Swapped, that reading is the right one; tests whether it then allocates"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen, forager_phase3: diagnostic_excused}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
+    conditions: [single]

@@ -60,6 +60,31 @@ def test_until_frozen_reading_keeps_what_the_robot_earned_before_freezing():
     assert m == pytest.approx(2 * 1.0 * ((40 + 4 * 280) / 1400) + 5.0)
 
 
+# --- trial.forager_phase3 ---------------------------------------------------------------------
+
+# Env A, Phase 2 of 500 steps (T3 = 280): robots 0-2 visited the site and were back in the
+# nest for 100, 150 and 0 steps of Phase 3; robot 3 patrolled; robot 4 left the nest and
+# came back without a visit, 200 steps of Phase 3 in the nest.
+RETURN_TRIAL = dict(frozen=[False] * R, visited=[True, True, True, False, False],
+                    in_nest2=[0, 0, 0, 500, 300], phase2=500,
+                    s1=[120] * R, s3=[100, 150, 0, 280, 200])
+
+
+def test_counted_reading_charges_each_robot_its_phase3_steps_outside_the_nest():
+    m, u, tasks, _, e3 = score(params(), **RETURN_TRIAL)
+    assert tasks.tolist() == [TASK_F, TASK_F, TASK_F, TASK_P, TASK_NONE] and u == pytest.approx(1.2)
+    assert e3.tolist() == RETURN_TRIAL["s3"]
+    assert m == pytest.approx(2 * 1.0 * (730 / 1400) + 1.2)
+
+
+def test_excused_diagnostic_counts_only_foragers_as_home_for_all_of_phase3():
+    p = params(trial={"forager_phase3": "diagnostic_excused"})
+    m, u, tasks, _, e3 = score(p, **RETURN_TRIAL)
+    # the three foragers count 280 each; the robot with no task keeps its own 200
+    assert e3.tolist() == [280, 280, 280, 280, 200] and u == pytest.approx(1.2)
+    assert m == pytest.approx(2 * 1.0 * (1320 / 1400) + 1.2)
+
+
 # --- robot.collision_rule ---------------------------------------------------------------------
 
 

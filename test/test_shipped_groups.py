@@ -224,3 +224,18 @@ def test_main_job_replays_the_best_shipped_single_group_by_default():
     assert source.M_bar == best.M_bar and best.name in source.label
     named = shipped_source(str(SHIPPED[0]), log=lambda m: None)     # a YAML path works too
     assert np.array_equal(named.group, np.load(SHIPPED[0].with_suffix(".npy")))
+
+
+def test_bench_evolved_population_is_the_best_shipped_single_group_under_its_own_model():
+    from taskalloc_ros.commands.bench import population_groups
+
+    cfg = load_config(overrides={"engine": {"threads": 2, "slots": 4}})
+    assert population_groups("random", cfg) == (cfg, None)
+    timed, groups = population_groups("evolved", cfg)
+    best = sh.default_replay_group(sh.load_shipped())
+    assert best.condition == "single"
+    assert groups.shape == (cfg["evolution"]["groups_clonal"],) + best.group.shape
+    assert all(np.array_equal(g, best.group) for g in groups)
+    for section in sh.MODEL_SECTIONS:               # the model it evolved under ...
+        assert timed[section] == best.cfg[section]
+    assert timed["engine"] == cfg["engine"]          # ... on the engine settings asked for

@@ -9,11 +9,14 @@ import json
 import sys
 
 from ..core.config import ConfigError, load_config
+from ..postevaluation.shipped import (ShipError, default_replay_group, load_shipped,
+                                      shipped_dir)
 
 NAME = "bench"
 HELP = ("benchmark the batch engine, a study's process pool and the node graph; print one JSON "
         "line per benchmark")
 WHICH = ("engine", "profile", "study", "memory", "graph", "all")
+POPULATIONS = ("random", "evolved")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,6 +38,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--threads", type=int, default=None,
                         help="engine threads (default: config engine.threads; 0 = all cores)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the genotypes and trials")
+    parser.add_argument("--population", choices=POPULATIONS, default="random",
+                        help="engine, profile: the groups timed. random (default): a random "
+                             "clonal generation, whose robots soon scatter and freeze; evolved: "
+                             "every group the best shipped evo-aclonal-single group "
+                             "(examples/groups/), evaluated under its own model: robots that "
+                             "stay in the crowded nest and forage, as in a run past its first "
+                             "generations")
     parser.add_argument("--no-compile", action="store_true",
                         help="engine: skip measuring the first-run compile time")
     parser.add_argument("--soak-seconds", type=float, default=None,
@@ -60,6 +70,25 @@ def run_graph_benchmark(configs: list[str], soak: list[str] | None = None) -> in
         return stop.code if isinstance(stop.code, int) else 1
 
 
+def population_groups(population: str, cfg):
+    """Return (config, groups) the engine and profile benchmarks time.
+
+    random: (cfg, None), the benchmarks draw a random clonal generation. evolved: the best
+    shipped evo-aclonal-single group repeated to a clonal generation's size, with the model
+    it was evolved under and cfg's engine settings.
+    """
+    if population == "random":
+        return cfg, None
+    import numpy as np
+
+    shipped = default_replay_group(load_shipped())
+    if shipped is None:
+        raise ShipError(f"no shipped groups in {shipped_dir()}")
+    timed = shipped.cfg.with_overrides({"engine": cfg["engine"]}, source="taskalloc bench")
+    count = int(cfg["evolution"]["groups_clonal"])
+    return timed, np.repeat(shipped.group[np.newaxis], count, axis=0)
+
+
 def main(args: argparse.Namespace) -> int:
     if args.repeats < 1 or args.generations < 1 or args.study_generations < 1:
         print("taskalloc bench: --repeats, --generations and --study-generations must be at "
@@ -74,14 +103,21 @@ def main(args: argparse.Namespace) -> int:
         return 2
     from ..engine import bench
 
+    try:
+        timed_cfg, groups = population_groups(args.population, cfg)
+    except ShipError as error:
+        print(f"taskalloc bench: --population {args.population}: {error}", file=sys.stderr)
+        return 2
     code = 0
     if args.which in ("engine", "all"):
-        print(json.dumps(bench.engine_benchmark(cfg, repeats=args.repeats, seed=args.seed,
-                                                compile_time=not args.no_compile)), flush=True)
+        print(json.dumps(bench.engine_benchmark(timed_cfg, repeats=args.repeats, seed=args.seed,
+                                                compile_time=not args.no_compile, groups=groups,
+                                                population=args.population)), flush=True)
     if args.which in ("profile", "all"):
         from ..engine import profile
 
-        result = profile.profile_benchmark(cfg, repeats=args.repeats, seed=args.seed)
+        result = profile.profile_benchmark(timed_cfg, repeats=args.repeats, seed=args.seed,
+                                           groups=groups, population=args.population)
         print(profile.format_table(result), file=sys.stderr, flush=True)
         print(json.dumps(result), flush=True)
     if args.which in ("study", "all"):

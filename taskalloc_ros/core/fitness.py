@@ -77,9 +77,12 @@ def score_trial(frozen, visited, phase2_in_nest, phase2_steps, s1, s3, collision
     trial.frozen_robot_scores: with `nothing`, a robot frozen at any time in the trial scores
     nothing (no task, no nest steps); with `until_frozen` (p.frozen_keep_earned), it stops
     contributing when it freezes: its nest steps so far and a task completed before stand.
+    trial.forager_phase3 `diagnostic_excused` (p.foragers_excused, not the paper) counts a
+    robot on task F as in the nest for all of Phase 3, so foraging costs no way back.
     """
     keep = p.frozen_keep_earned
     robots = frozen.shape[0]
+    t3 = p.steps - p.phase1_steps - phase2_steps
     n_f = 0
     n_p = 0
     sum_s1 = 0
@@ -93,11 +96,12 @@ def score_trial(frozen, visited, phase2_in_nest, phase2_steps, s1, s3, collision
             n_p += 1
         s1_out[r] = 0 if frozen[r] and not keep else s1[r]
         s3_out[r] = 0 if frozen[r] and not keep else s3[r]
+        if task == TASK_F and p.foragers_excused:
+            s3_out[r] = t3
         sum_s1 += s1_out[r]
         sum_s3 += s3_out[r]
     u = allocation_score(n_f, n_p, robots, environment, p.minority_required)
     penalty = collision_penalty(collisions, p)
-    t3 = p.steps - p.phase1_steps - phase2_steps
     return trial_score(sum_s1, sum_s3, robots, p.phase1_steps, t3, u, penalty), u, penalty
 
 

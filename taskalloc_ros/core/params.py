@@ -79,6 +79,7 @@ class WorldParams(NamedTuple):
     penalty_floor: float
     minority_required: int
     frozen_keep_earned: int
+    foragers_excused: int
     collision_keeps_turn: int
     ctrnn_dt: float
 
@@ -114,6 +115,7 @@ def world_params(cfg: Config) -> WorldParams:
         penalty_floor=float(trial["collision_penalty_floor"]),
         minority_required=allocation_rule_code(trial["allocation_rule"]),
         frozen_keep_earned=int(trial["frozen_robot_scores"] == "until_frozen"),
+        foragers_excused=int(trial["forager_phase3"] == "diagnostic_excused"),
         collision_keeps_turn=int(robot["collision_rule"] == "undo_translation"),
         ctrnn_dt=float(cfg["ctrnn"]["dt"]),
     )

@@ -98,19 +98,22 @@ def measure_compile() -> dict:
 
 
 def engine_benchmark(cfg: Config, *, repeats: int = 3, seed: int = 0, compile_time: bool = True,
-                     core_sequence: str = "ABA") -> dict:
-    """Time the engine on clonal generations and the reference core on one group.
+                     core_sequence: str = "ABA", groups: np.ndarray | None = None,
+                     population: str = "random") -> dict:
+    """Time the engine on a generation's groups and the reference core on one group.
 
-    The engine's figure is the median of `repeats` generations (each with its own trial
-    seeds, as in evolution); the core runs the first group on one t-sequence.
+    `groups` defaults to a random clonal generation (`population` names what they are, for
+    the output). The engine's figure is the median of `repeats` generations (each with its
+    own trial seeds, as in evolution); the core runs the first group on one t-sequence.
     """
     from .batch import set_threads
 
     load_before = load_average()
-    result = {"benchmark": "engine"}
+    result = {"benchmark": "engine", "population": population}
     if compile_time:
         result.update(measure_compile())
-    groups = clonal_generation(cfg, seed)
+    if groups is None:
+        groups = clonal_generation(cfg, seed)
     threads = set_threads(int(cfg["engine"]["threads"]))
     evaluate_groups(groups[:1], cfg.with_overrides(_TINY), run_seed=seed, sequences=["A"])  # load
     walls, cpus, steps = [], [], []

@@ -263,12 +263,17 @@ def part_timings(rec: dict, steps: int, repeats: int) -> dict[str, float]:
     return seconds
 
 
-def profile_benchmark(cfg: Config, *, repeats: int = 3, seed: int = 0) -> dict:
+def profile_benchmark(cfg: Config, *, repeats: int = 3, seed: int = 0,
+                      groups: np.ndarray | None = None, population: str = "random") -> dict:
     """Return ns per robot-step of each part, of the whole engine on one thread, and of the
-    Python around it, with each one's share of the engine's one-thread time."""
+    Python around it, with each one's share of the engine's one-thread time.
+
+    `groups` defaults to a random clonal generation; the first `engine.slots` of them are
+    profiled part by part."""
     load_before = load_average()
     slots = int(cfg["engine"]["slots"])
-    groups = clonal_generation(cfg, seed)
+    if groups is None:
+        groups = clonal_generation(cfg, seed)
     profiled = groups[:slots]
     rec = record_states(cfg, profiled, seed)
     robots = groups.shape[1]
@@ -294,7 +299,8 @@ def profile_benchmark(cfg: Config, *, repeats: int = 3, seed: int = 0) -> dict:
     ns["bookkeeping"] = max(engine_ns - sum(ns.values()), 0.0)
     rows = {name: {"ns": round(value, 1), "share": round(value / engine_ns, 3)}
             for name, value in ns.items()}
-    return {"benchmark": "profile", "groups": int(profiled.shape[0]), "robots": robots,
+    return {"benchmark": "profile", "population": population,
+            "groups": int(profiled.shape[0]), "robots": robots,
             "steps": steps, "recorded_steps": [int(n) for n in rec["length"]],
             "engine_ns_per_robot_step": round(engine_ns, 1), "parts": rows,
             "python_ns_per_robot_step": round(generation_ns, 1),
