@@ -24,6 +24,7 @@ import argparse
 import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
+from hand_reader import SHIPPED
 from taskalloc_ros.core.config import load_config
 from taskalloc_ros.core.ctrnn import CTRNNController
 from taskalloc_ros.core.evaluate import evaluate_controllers
@@ -33,7 +34,6 @@ from taskalloc_ros.core.trial import Trial
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 from taskalloc_ros.postevaluation.shipped import find_shipped
 
-SHIPPED = "evo-aclonal-single_seed1_gen2467"
 TRIALS = []
 
 
@@ -66,17 +66,16 @@ def forager_rows(trial, task_row, cfg):
         if phase3.size == 0:
             continue
         start = phase3[0]
+        gap = max(from_nest[start - 1, r] - radius, 0.0)       # to the nest's edge
         inside = from_nest[phase3, r] < radius
         back = int(np.argmax(inside)) if inside.any() else len(phase3)
         at_site = (phases == 2) & (from_light[:, r] < site)
         rows.append({"phase3_in_nest": inside.mean(),
                      "from_light_at_phase3": from_light[start - 1, r],
-                     "from_edge_at_phase3": max(from_nest[start - 1, r] - radius, 0.0),
+                     "from_edge_at_phase3": gap,
                      "steps_back": back,
-                     "fewest_steps_back": max(from_nest[start - 1, r] - radius, 0.0) / per_step,
-                     "phase3_in_nest_if_straight": max(
-                         1.0 - max(from_nest[start - 1, r] - radius, 0.0) / per_step / len(phase3),
-                         0.0),
+                     "fewest_steps_back": gap / per_step,
+                     "phase3_in_nest_if_straight": max(1.0 - gap / per_step / len(phase3), 0.0),
                      "from_light_at_site": float(np.median(from_light[at_site, r]))
                      if at_site.any() else float("nan"),
                      "phase2_steps_at_site": int(at_site.sum())})
