@@ -1,10 +1,13 @@
 """Can a floor reader be found at all, with the team around it fixed? CMA-ES on one genotype.
 
     python docs/evolvability/reader_search.py SHIPPED_GROUP --forager 1 --patrollers 0 2 \
-        [--start patroller] [--iterations 300] [--seed 1] [--set world.nest_floor_env_b=0.25] > log
+        [--start patroller] [--iterations 300] [--seed 1] [--set world.nest_floor_env_b=0.25] \
+        [--reencode ctrnn.tau_exponent_range=[-1,2]] > log
 
 SHIPPED_GROUP is a group of examples/groups/ (its name or YAML), evaluated with its own config;
---set changes one config value (repeatable), e.g. a diagnostic floor coding.
+--set changes one config value (repeatable), e.g. a diagnostic floor coding; --reencode
+changes a gene range (repeatable) with the team's networks re-encoded unchanged under it, so
+that only the searched robot X meets the new range (`--wide8` is the two ranges [-8, 8]).
 
 An evolved group is taken apart into a forager F and two patrollers P1, P2, and the team
 (F, F, X, P1, P2) is formed: it is correct in Env A when X forages (three of five) and in
@@ -28,7 +31,7 @@ import cma
 import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
-from hand_reader import X, team, wide8, with_settings
+from hand_reader import X, team, team_for, wide8, with_settings
 from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION, STREAM_POSTEVALUATION
 from taskalloc_ros.evolution.operators import gaussian_mutation
@@ -80,12 +83,17 @@ def main():
     parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
     parser.add_argument("--wide8", action="store_true",
                         help="weights and biases in [-8, 8], the team's networks re-encoded unchanged")
+    parser.add_argument("--reencode", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                        help="a gene range, the team's networks re-encoded unchanged under it")
     args = parser.parse_args()
 
     shipped = find_shipped(args.group)
     cfg, group = shipped.cfg, shipped.group
     if args.wide8:
         cfg, group = wide8(cfg, group)
+    if args.reencode:
+        wider = with_settings(cfg, args.reencode)
+        cfg, group = wider, team_for(cfg, wider, group)
     cfg = with_settings(cfg, args.set)
     F, P1, P2 = group[args.forager], group[args.patrollers[0]], group[args.patrollers[1]]
     m_ideal, a_ideal, b_ideal = ideal_bound(F, P1, P2, cfg, args.seed)
