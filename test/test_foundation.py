@@ -286,3 +286,27 @@ print("NAME", names[0], "RC", rc)
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert f"NAME {node} RC 0" in r.stdout, r.stdout + r.stderr
+
+
+def test_a_ctrl_c_swallowed_during_a_nodes_imports_still_stops_it():
+    # An extension module being imported (numpy.random's, seen in the stress test of
+    # taskalloc_ros.graph.stop_signal) can swallow the KeyboardInterrupt of a Ctrl-C; the
+    # node must not then start and spin on, deaf to it. Here the swallowing is done by hand.
+    code = """
+import signal
+import taskalloc_ros.nodes
+from taskalloc_ros.graph.stop_signal import stopping
+try:
+    signal.raise_signal(signal.SIGINT)
+except KeyboardInterrupt:
+    pass  # swallowed, as an extension module's import may do
+print("FLAG", stopping())
+from rclpy.node import Node
+built = []
+Node.__init__ = lambda self, *a, **k: built.append(1)
+import taskalloc_ros.nodes.rule_based_controller as mod
+print("RC", mod.main([]), "BUILT", len(built))
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "FLAG True" in r.stdout and "RC 0 BUILT 0" in r.stdout, r.stdout + r.stderr

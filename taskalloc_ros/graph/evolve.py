@@ -7,7 +7,7 @@ from taskalloc_msgs.msg import EvolutionProgress
 from ..core.config import Config
 from ..core.evaluate import evaluate_groups
 from ..core.randomness import STREAM_EVOLUTION
-from .runtime import stopping
+from .stop_signal import stopping
 from .session import GraphClient
 
 

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import signal
-import threading
 import time
 
 from .. import ros_env
@@ -16,20 +15,9 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  #
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from ..core.config import load_config  # noqa: E402
+from .stop_signal import _stop, on_signal  # noqa: E402
 
 EXECUTORS = ("events", "single_threaded")
-# Set by SIGINT/SIGTERM in a node process (run_node): every spin loop here ends at its next turn,
-# so that no callback is interrupted half way (rclpy's own handler would raise into one).
-_stop = threading.Event()
-
-
-def stopping() -> bool:
-    """Return whether this process was asked to stop (Ctrl-C or SIGTERM)."""
-    return _stop.is_set()
-
-
-def _on_signal(_sig, _frame):
-    _stop.set()
 
 
 def make_executor(kind: str = "events", context=None):
@@ -80,10 +68,17 @@ def run_node(node_factory, args=None) -> int:
     `run(executor) -> int` to drive the executor itself (the manager does); its result is
     the exit code.
     """
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    # The flag handlers go in before rclpy.init, and a Ctrl-C recorded earlier (stop_signal:
+    # one that came during the imports, which an extension module may have swallowed) or
+    # during rclpy.init stops the node before it starts.
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     node, executor, code = None, None, 0
     try:
+        if _stop.is_set():
+            return 0
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        if _stop.is_set():
+            return 0
         try:
             node = node_factory()
         except Exception:

@@ -26,7 +26,8 @@ from ..core.randomness import STREAM_EVOLUTION
 from ..core.trial import TrialRecord, needs_repositioning
 from . import contract as c
 from . import convert, qos
-from .runtime import spin_until, stopping
+from .runtime import spin_until
+from .stop_signal import stopping
 
 
 class GraphError(RuntimeError):
