@@ -130,6 +130,17 @@ def test_inspect_names_a_missing_topic_without_a_traceback():
     assert "/no_such_topic not found" in run.stderr and "Traceback" not in run.stderr
 
 
+def stopped_within(process, timeout_s) -> bool:
+    """Wait for process; kill it if it has not stopped in timeout_s (no leak into later tests)."""
+    try:
+        process.wait(timeout_s)
+        return True
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+        return False
+
+
 def test_external_controllers_plug_in_with_taskalloc_launch_and_score_as_the_core(tmp_path):
     overlay = short_yaml(tmp_path)
     launch = subprocess.Popen(TASKALLOC + [
@@ -147,8 +158,8 @@ def test_external_controllers_plug_in_with_taskalloc_launch_and_score_as_the_cor
     finally:
         for p in mine:
             p.send_signal(signal.SIGINT)
-        for p in mine:
-            p.wait(10)
+        deaf = [r for r, p in enumerate(mine) if not stopped_within(p, 10)]
+    assert not deaf, f"controllers of robots {deaf} still ran 10 s after Ctrl-C (killed)"
     assert launch.returncode == 0, err
     cfg = load_config(overlay)
     ref = evaluate_controllers([[RuleBasedController(r) for r in range(5)]], cfg, run_seed=3,
