@@ -304,3 +304,10 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
       world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
     conditions: [single]
+  rank_until_frozen_gain8_wide8_tau100:
+    description: "the new defaults + a network that can remember the nest's floor after leaving it: weights and biases in [-8, 8] (a neuron with a self-weight above 4 is bistable, a latch; with [-4, 4] none can be) and time constants up to 100 s (tau = 10^(-1 + 3 gene), the longest 5x the default's 20 s), both open point 2. With such memory the right reading can be monotone (forage when the remembered floor is dark), where without it a robot must go on white and dark grey and stay on light grey (eighth screen)"
+    config:
+      evolution: {selection: rank_proportional}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0], tau_exponent_range: [-1.0, 2.0]}
+    conditions: [single]
