@@ -51,9 +51,13 @@ def test_shipped_group_provenance_is_complete_and_intact(path):
     assert hashlib.sha256(npy.read_bytes()).hexdigest() == info["genotype_sha256"]
     group = np.load(npy)
     assert group.shape == (info["robots"], 103) and ((group >= 0) & (group <= 1)).all()
-    assert info["condition"] in sh.CONDITION_LABELS
-    assert info["condition"] == info["config"]["evolution"]["condition"]
-    assert isinstance(info["generation"], int) and info["generation"] >= 0
+    if info["kind"] == "file":      # shipped from a .npy (taskalloc ship --group): no run
+        assert info["condition"] == "file" and info["generation"] is None
+        assert info["condition_label"] and info["note"]
+    else:
+        assert info["condition"] in sh.CONDITION_LABELS
+        assert info["condition"] == info["config"]["evolution"]["condition"]
+        assert isinstance(info["generation"], int) and info["generation"] >= 0
     # the hash is that of the stored config, i.e. of the run's Config.fingerprint()
     assert sh.values_hash(info["config"]) == info["config_hash"]
     assert ("PROVISIONAL" in path.stem) == bool(info["provisional"])
@@ -119,6 +123,36 @@ def test_ship_plastic_clones_the_agent_whose_clonal_group_scores_highest(small_r
     assert robot == int(np.argmax(scores)) and group.M_bar == scores[robot]
 
 
+def test_ship_group_file_writes_genotypes_with_the_model_it_names(small_run, tmp_path, capsys):
+    group = np.random.default_rng(3).random((5, 103))
+    np.save(tmp_path / "team.npy", group)
+    overlay = tmp_path / "model.yaml"
+    overlay.write_text("sensors: {ir_noise: 0.0}\nevolution: {seed: 6}\n", encoding="utf-8")
+    out = tmp_path / "groups"
+    assert taskalloc(["ship", "--group", str(tmp_path / "team.npy"), "--config", str(overlay),
+                      "--name", "team", "--label", "a test team", "--out", str(out)]) == 0
+    shipped = sh.read_shipped(out / "team.yaml")
+    assert np.array_equal(shipped.group, group) and shipped.info["kind"] == "file"
+    assert shipped.info["generation"] is None and shipped.seed == 6
+    assert shipped.cfg["sensors"]["ir_noise"] == 0.0
+    assert sh.reevaluate(shipped).M_bar[0] == shipped.M_bar
+    # the model of a shipped group instead of overlays: the same model, the same score
+    assert taskalloc(["ship", "--group", str(tmp_path / "team.npy"), "--model",
+                      str(out / "team.yaml"), "--name", "again", "--label", "x",
+                      "--out", str(out)]) == 0
+    assert sh.read_shipped(out / "again.yaml").M_bar == shipped.M_bar
+    capsys.readouterr()
+    for argv, message in ((["--group", str(tmp_path / "team.npy"), "--label", "x"], "--name"),
+                          ([str(small_run), "--group", str(tmp_path / "team.npy")], "one of the two"),
+                          ([str(small_run), "--final", "--label", "x"], "go with --group"),
+                          (["--group", str(tmp_path / "none.npy"), "--name", "n", "--label", "x"],
+                           "none.npy")):
+        assert taskalloc(["ship", *argv, "--out", str(out)]) == 2, argv
+        assert message in capsys.readouterr().err, argv
+    assert sorted(p.name for p in out.iterdir()) == ["again.npy", "again.yaml", "team.npy",
+                                                     "team.yaml"]
+
+
 def test_ship_refuses_unfinished_or_unevaluated_runs_and_bad_generations(small_run, tmp_path,
                                                                           capsys):
     assert taskalloc(["ship", str(tmp_path), "--final", "--out", str(tmp_path / "g")]) == 2
@@ -153,6 +187,17 @@ def test_default_replay_group_is_the_best_single_group_real_before_provisional()
     assert sh.default_replay_group(groups).name == "c"
     assert sh.default_replay_group(groups[:1]).name == "a"
     assert sh.default_replay_group([]) is None
+
+
+def test_the_main_job_replays_the_shipped_group_that_scores_highest_of_any_kind():
+    def fake(name, condition, m, provisional=False):
+        return sh.ShippedGroup(name, Path(name), np.zeros((5, 103)),
+                               {"condition": condition, "provisional": provisional,
+                                "postevaluation": {"M_bar": m, "L_bar": 0.0}}, load_config())
+
+    groups = [fake("a", "single", 4.4), fake("b", "file", 6.3), fake("c", "multi", 6.9, True)]
+    assert sh.best_shipped(groups).name == "b"
+    assert sh.best_shipped(groups[2:]).name == "c" and sh.best_shipped([]) is None
 
 
 # --- reference points ----------------------------------------------------------------------------
@@ -215,11 +260,11 @@ def test_main_job_names_an_unknown_replay_group_before_evolving_anything(tmp_pat
     assert not (tmp_path / "main").exists()
 
 
-def test_main_job_replays_the_best_shipped_single_group_by_default():
+def test_main_job_replays_the_best_shipped_group_by_default():
     from taskalloc_ros.postevaluation.main_job import shipped_source
 
     source = shipped_source(log=lambda m: None)
-    best = sh.default_replay_group(sh.load_shipped())
+    best = sh.best_shipped(sh.load_shipped())
     assert np.array_equal(source.group, best.group) and source.seed == best.seed
     assert source.M_bar == best.M_bar and best.name in source.label
     named = shipped_source(str(SHIPPED[0]), log=lambda m: None)     # a YAML path works too

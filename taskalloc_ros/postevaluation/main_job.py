@@ -102,23 +102,25 @@ class ReplaySource:
 def shipped_source(which: str | None = None, folder: str | Path | None = None,
                    log: Callable[[str], None] = say) -> ReplaySource | None:
     """Return the shipped group to replay: `which` (a name in examples/groups/ or a path to its
-    YAML), by default the best evo-aclonal-single group; None when nothing is shipped."""
-    from taskalloc_ros.postevaluation.shipped import (default_replay_group, find_shipped,
-                                                      load_shipped)
+    YAML), by default the one with the highest held-out M_bar; None when nothing is shipped."""
+    from taskalloc_ros.postevaluation.shipped import best_shipped, find_shipped, load_shipped
 
     if which:
         chosen = find_shipped(which, folder)
     else:
-        chosen = default_replay_group(load_shipped(folder))
+        chosen = best_shipped(load_shipped(folder))
         if chosen is None:
             return None
     if chosen.provisional:
         log(f"note: {chosen.name} is a provisional group (a stand-in until the long runs' "
             "groups are shipped)")
+    origin = (f"seed {chosen.seed}, generation {chosen.info['generation']}"
+              if chosen.info.get("generation") is not None else "not from one run")
+    if chosen.info.get("note"):
+        log(f"note on {chosen.name}: {chosen.info['note']}")
     return ReplaySource(chosen.group, chosen.cfg, chosen.seed, chosen.condition,
                         f"shipped group `{chosen.name}` ({chosen.info.get('condition_label')}, "
-                        f"seed {chosen.seed}, generation {chosen.info['generation']})",
-                        chosen.M_bar)
+                        f"{origin})", chosen.M_bar)
 
 
 def study_best_source(study_dir: Path) -> ReplaySource:

@@ -161,7 +161,6 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
     Evaluates it on the held-out stream (E = 80) for the stated M_bar and L_bar. Returns the
     YAML's path. Refuses to overwrite an existing group of that name unless force.
     """
-    from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
     from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator, postevaluation_config
 
     say = log or (lambda message: None)
@@ -175,41 +174,74 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
         raise ShipError(str(error)) from None
     condition, seed = cfg["evolution"]["condition"], int(cfg["evolution"]["seed"])
     picked = pick_group(run_dir, kind, generation)
-    sequences = sel.postevaluation_sequences(SEQUENCES_PER_TYPE)
-    evaluator = HeldOutEvaluator(cfg, sequences)
     if plastic:
         say(f"finding the most plastic agent of {condition} seed {seed}'s {kind} group "
-            f"(generation {picked.generation}): each agent cloned, E = {len(sequences)}")
+            f"(generation {picked.generation}): each agent cloned, E = {2 * SEQUENCES_PER_TYPE}")
+        evaluator = HeldOutEvaluator(cfg, sel.postevaluation_sequences(SEQUENCES_PER_TYPE))
         picked = most_plastic_clones(picked, evaluator)
+    provenance = {"condition": condition,
+                  "condition_label": CONDITION_LABELS.get(condition, condition),
+                  "seed": seed, "generation": picked.generation, "kind": picked.kind,
+                  "cloned_robot": picked.robot, "source_run": str(run_dir.resolve())}
+    return _write_shipped(picked.group, run_cfg, provenance,
+                          name or default_name(condition, seed, picked, provisional),
+                          out_dir=out_dir, provisional=provisional, note=note, force=force,
+                          say=say)
+
+
+def ship_genotypes(group_file: str | Path, run_cfg: Config, *, name: str, label: str,
+                   source: str, out_dir: str | Path | None = None, note: str = "",
+                   force: bool = False, log=None) -> Path:
+    """Write a group that no single run produced (a .npy of genotypes, e.g. a team built and
+    climbed by hand) with the model config it is evaluated under, as `ship_group` does.
+
+    Its condition is "file" and its generation null; `label` says what it is (the report
+    and the main job print it), `source` where it comes from. The held-out trials are those
+    of run seed `run_cfg`'s evolution.seed.
+    """
+    group = _load(Path(group_file))
+    if group.ndim != 2 or group.shape[1] != 103:
+        raise ShipError(f"{group_file}: expected genotypes of shape (R, 103), got {group.shape}")
+    provenance = {"condition": "file", "condition_label": label,
+                  "seed": int(run_cfg["evolution"]["seed"]), "generation": None,
+                  "kind": "file", "cloned_robot": None, "source_run": source}
+    return _write_shipped(group, run_cfg, provenance, name, out_dir=out_dir, provisional=False,
+                          note=note, force=force, say=log or (lambda message: None))
+
+
+def _write_shipped(group: np.ndarray, run_cfg: Config, provenance: dict, name: str, *,
+                   out_dir, provisional: bool, note: str, force: bool, say) -> Path:
+    """Evaluate a group on the held-out stream and write its .npy and provenance YAML."""
+    from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
+    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator
+
     out_dir = Path(out_dir) if out_dir is not None else shipped_dir()
-    name = name or default_name(condition, seed, picked, provisional)
     if not name or "/" in name or name.startswith("."):
         raise ShipError(f"--name {name!r}: a plain file name is needed")
     npy_path, yaml_path = out_dir / f"{name}.npy", out_dir / f"{name}.yaml"
     if not force and (npy_path.exists() or yaml_path.exists()):
         raise ShipError(f"{yaml_path} already exists (use --force to replace it)")
-    group = np.ascontiguousarray(picked.group, dtype=np.float64)
+    cfg = run_cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
+                                 source="post-evaluation (common random numbers)")
+    sequences = sel.postevaluation_sequences(SEQUENCES_PER_TYPE)
+    group = np.ascontiguousarray(group, dtype=np.float64)
     say(f"evaluating {name} on the held-out stream: {len(sequences)} t-sequences, "
         f"{3 * len(sequences)} trials")
-    scores = evaluator(group[None])
+    scores = HeldOutEvaluator(cfg, sequences)(group[None])
     data = npy_bytes(group)
     info = {
         "name": name,
         "provisional": bool(provisional),
         "note": note,
-        "condition": condition,
-        "condition_label": CONDITION_LABELS.get(condition, condition),
-        "seed": seed,
-        "generation": picked.generation,
-        "kind": picked.kind,
-        "cloned_robot": picked.robot,
+        **{k: provenance[k] for k in ("condition", "condition_label", "seed", "generation",
+                                      "kind", "cloned_robot")},
         "robots": int(group.shape[0]),
-        "source_run": str(run_dir.resolve()),
+        "source_run": provenance["source_run"],
         "genotype_file": npy_path.name,
         "genotype_sha256": hashlib.sha256(data).hexdigest(),
         "config_hash": config_hash(run_cfg),
         "postevaluation": {
-            "stream": int(STREAM_POSTEVALUATION), "run_seed": seed,
+            "stream": int(STREAM_POSTEVALUATION), "run_seed": int(provenance["seed"]),
             "draw_generation": int(scores.draw_generation),
             "sequences_per_type": SEQUENCES_PER_TYPE, "trials": 3 * len(sequences),
             "engine": "batch", "common_random_numbers": True,
@@ -322,6 +354,14 @@ def find_shipped(which: str, folder: str | Path | None = None) -> ShippedGroup:
             return g
     known = ", ".join(g.name for g in groups) or "none"
     raise ShipError(f"no shipped group {which!r} in {folder or shipped_dir()} (there: {known})")
+
+
+def best_shipped(groups: list[ShippedGroup]) -> ShippedGroup | None:
+    """Return the shipped group with the highest stated M_bar (real ones before provisional
+    ones), of any condition, a group shipped from a file included; None when none is."""
+    if not groups:
+        return None
+    return max(groups, key=lambda g: (not g.provisional, g.M_bar, g.name))
 
 
 def default_replay_group(groups: list[ShippedGroup]) -> ShippedGroup | None:
