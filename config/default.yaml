@@ -419,6 +419,10 @@ graph:
   compiled:
     default: true
     description: Nodes run the core's per-step functions compiled with numba (same numbers as the plain core, about 15x faster).
+  stop_grace_s:
+    default: 5.0
+    description: "A node process still running this long after Ctrl-C or SIGTERM (a node that finishes its own work first, the manager: after its clean-up began) prints every thread's stack on stderr and exits (graph/stop_signal.py; read from the defaults when the node starts)."
+    min: 0.1
   executor:
     default: events
     description: rclpy executor of the graph's nodes (events = rclpy.experimental.EventsExecutor, the fast one).

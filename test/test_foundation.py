@@ -3,13 +3,17 @@ import importlib.metadata as md
 import os
 import re
 import runpy
+import signal
 import subprocess
 import sys
+import time
 import uuid
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+
+from taskalloc_ros.core.config import load_config
 
 REPO = Path(__file__).resolve().parent.parent
 VENV_PY = REPO / ".venv" / "bin" / "python"
@@ -310,3 +314,30 @@ print("RC", mod.main([]), "BUILT", len(built))
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert "FLAG True" in r.stdout and "RC 0 BUILT 0" in r.stdout, r.stdout + r.stderr
+
+
+def test_a_node_stuck_after_ctrl_c_exits_after_the_grace_period_with_its_stacks():
+    # The last resort of graph/stop_signal.watch: here the node's spin loop is made deaf by
+    # hand (a sleep that the stop flag does not end); the process must still end, and say why.
+    code = """
+import time
+from taskalloc_ros.graph import runtime
+runtime.spin_forever = lambda executor, context=None: time.sleep(120)
+import taskalloc_ros.nodes.rule_based_controller as mod
+mod.main([])
+"""
+    grace = load_config()["graph"]["stop_grace_s"]
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    lines = []
+    for line in p.stderr:          # wait until it spins
+        lines.append(line)
+        if "rule_based_controller started" in line:
+            break
+    start = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rest = p.communicate(timeout=grace + 30)[1]
+    took = time.monotonic() - start
+    assert p.returncode == 0, "".join(lines) + rest
+    assert f"still running {grace:g} s after the stop signal" in rest
+    assert "<lambda>" in rest and took >= grace            # its stack, printed after the grace

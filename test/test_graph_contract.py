@@ -131,13 +131,18 @@ def test_inspect_names_a_missing_topic_without_a_traceback():
 
 
 def stopped_within(process, timeout_s) -> bool:
-    """Wait for process; kill it if it has not stopped in timeout_s (no leak into later tests)."""
+    """Wait for process; abort it (stack dump) if it has not stopped in timeout_s, then kill
+    it if need be, so that it cannot leak into later tests."""
     try:
         process.wait(timeout_s)
         return True
     except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
+        process.send_signal(signal.SIGABRT)   # faulthandler (on in rclpy's EventsExecutor): stacks
+        try:
+            process.wait(5)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
         return False
 
 
@@ -149,9 +154,10 @@ def test_external_controllers_plug_in_with_taskalloc_launch_and_score_as_the_cor
         text=True)
     with Probe() as probe:   # the user's controllers may come later than the graph
         probe.wait_for_publishers(["/robot_0/sensors", "/trial/phase"], timeout=90)
+    logs = [tmp_path / f"robot_{r}.log" for r in range(5)]
     mine = [subprocess.Popen([sys.executable, "-m", "taskalloc_ros.nodes.rule_based_controller",
                               "--ros-args", "-r", f"__ns:=/robot_{r}"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                             stdout=subprocess.DEVNULL, stderr=open(logs[r], "w"))
             for r in range(5)]
     try:
         out, err = launch.communicate(timeout=90)
@@ -159,7 +165,8 @@ def test_external_controllers_plug_in_with_taskalloc_launch_and_score_as_the_cor
         for p in mine:
             p.send_signal(signal.SIGINT)
         deaf = [r for r, p in enumerate(mine) if not stopped_within(p, 10)]
-    assert not deaf, f"controllers of robots {deaf} still ran 10 s after Ctrl-C (killed)"
+    assert not deaf, (f"controllers of robots {deaf} still ran 10 s after Ctrl-C (stack from "
+                      "SIGABRT):\n" + "\n".join(logs[r].read_text()[-3000:] for r in deaf))
     assert launch.returncode == 0, err
     cfg = load_config(overlay)
     ref = evaluate_controllers([[RuleBasedController(r) for r in range(5)]], cfg, run_seed=3,

@@ -15,7 +15,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  #
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from ..core.config import load_config  # noqa: E402
-from .stop_signal import _stop, on_signal  # noqa: E402
+from .stop_signal import _stop, cleanup_started, on_signal, watch  # noqa: E402
 
 EXECUTORS = ("events", "single_threaded")
 
@@ -76,6 +76,8 @@ def run_node(node_factory, args=None) -> int:
     try:
         if _stop.is_set():
             return 0
+        watch(float(load_config()["graph"]["stop_grace_s"]),
+              from_signal=not hasattr(node_factory, "run"))
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         if _stop.is_set():
             return 0
@@ -100,6 +102,7 @@ def run_node(node_factory, args=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         code = 0
     finally:
+        cleanup_started()
         for _ in range(3):  # a late KeyboardInterrupt must not skip the clean-up
             try:
                 if executor is not None:

@@ -6,9 +6,18 @@ KeyboardInterrupt a Ctrl-C raises there, and the node would then start and spin 
 the Ctrl-C it was sent. `record_early()` (called by `taskalloc_ros.nodes` on import) keeps
 Python's behaviour, a KeyboardInterrupt, and also sets the flag; `runtime.run_node` then
 swaps in `on_signal`, which only sets it, and stops at once if it is set already.
+
+`watch(grace_s)` (run_node) is the last resort: a thread woken by the signal itself (through
+`signal.set_wakeup_fd`, so even while the main thread is blocked in rclpy's C++) that, if the
+process has not ended `grace_s` after the signal (or after its clean-up began, for nodes that
+finish their own work first), prints every thread's stack and exits.
 """
+import faulthandler
+import os
 import signal
+import sys
 import threading
+import time
 
 _stop = threading.Event()
 
@@ -33,3 +42,42 @@ def record_early() -> None:
     if (threading.current_thread() is threading.main_thread()
             and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
         signal.signal(signal.SIGINT, _record_and_interrupt)
+
+
+_cleanup = threading.Event()
+_watching = False
+
+
+def cleanup_started() -> None:
+    """Tell the watch (see `watch`) that the node's clean-up has begun."""
+    _cleanup.set()
+
+
+def watch(grace_s: float, *, from_signal: bool) -> None:
+    """Exit the process (code 0, stacks on stderr) if it outlives a stop signal by grace_s.
+
+    from_signal: count from the signal (nodes that only spin), else from the clean-up's start
+    (nodes such as the manager, which end their own work first). Main thread only.
+    """
+    global _watching
+    if _watching:
+        return
+    _watching = True
+    read_fd, write_fd = os.pipe()
+    os.set_blocking(write_fd, False)
+    signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
+
+    def countdown():
+        os.read(read_fd, 1)               # a signal with a Python handler arrived
+        _stop.set()
+        if not from_signal:
+            _cleanup.wait()
+        time.sleep(grace_s)
+        sys.stderr.write(f"[{os.getpid()}] still running {grace_s:g} s after the stop signal"
+                         f"{'' if from_signal else ' and the start of its clean-up'} "
+                         "(graph.stop_grace_s); every thread's stack, then exit:\n")
+        sys.stderr.flush()
+        faulthandler.dump_traceback(all_threads=True)
+        os._exit(0)
+
+    threading.Thread(target=countdown, name="stop-watch", daemon=True).start()
