@@ -4,6 +4,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -167,6 +168,10 @@ def test_external_controllers_plug_in_with_taskalloc_launch_and_score_as_the_cor
         deaf = [r for r, p in enumerate(mine) if not stopped_within(p, 10)]
     assert not deaf, (f"controllers of robots {deaf} still ran 10 s after Ctrl-C (stack from "
                       "SIGABRT):\n" + "\n".join(logs[r].read_text()[-3000:] for r in deaf))
+    for r, log in enumerate(logs):   # stopped by graph.stop_grace_s's last resort: say where
+        if "after the stop signal" in log.read_text():
+            warnings.warn(f"robot {r}'s controller needed the stop grace:\n"
+                          f"{log.read_text()[-3000:]}", stacklevel=1)
     assert launch.returncode == 0, err
     cfg = load_config(overlay)
     ref = evaluate_controllers([[RuleBasedController(r) for r in range(5)]], cfg, run_seed=3,
