@@ -6,7 +6,8 @@ Not collected by pytest (a measurement, a few minutes). Each iteration starts fi
 rule_based_controller processes, sends each SIGINT after a random delay in
 [earliest, latest] s (the window of their imports and rclpy start on 2 cores), and waits 15 s
 for them; one still running is sent SIGABRT (faulthandler prints its stack on stderr) and
-counted as deaf. It found the Ctrl-C an extension module swallows during a node's imports
+counted as deaf; one whose stderr says it needed graph.stop_grace_s's last resort is counted
+apart. It found the Ctrl-C an extension module swallows during a node's imports
 (taskalloc_ros.graph.stop_signal).
 """
 import argparse
@@ -34,7 +35,9 @@ def one_iteration(delay, log_dir, iteration):
             deaf += 1
             p.send_signal(signal.SIGABRT)
             p.wait()
-    return deaf
+    graced = sum("after the stop signal" in open(f"{log_dir}/iteration{iteration}_robot{r}.txt").read()
+                 for r in range(5))
+    return deaf, graced
 
 
 def main():
@@ -46,15 +49,16 @@ def main():
     args = parser.parse_args()
     rng = random.Random(args.seed)
     log_dir = tempfile.mkdtemp(prefix="stress_node_stop_")
-    deaf = 0
+    deaf = graced = 0
     for i in range(args.iterations):
-        n = one_iteration(rng.uniform(args.earliest, args.latest), log_dir, i)
-        deaf += n
-        if n:
-            print(f"iteration {i}: {n} node(s) still running 15 s after Ctrl-C "
-                  f"(stacks in {log_dir}/iteration{i}_robot*.txt)", flush=True)
-    print(f"{deaf} of {5 * args.iterations} nodes deaf to Ctrl-C; logs in {log_dir}")
-    return 1 if deaf else 0
+        n, g = one_iteration(rng.uniform(args.earliest, args.latest), log_dir, i)
+        deaf, graced = deaf + n, graced + g
+        if n or g:
+            print(f"iteration {i}: {n} node(s) still running 15 s after Ctrl-C, {g} stopped by "
+                  f"the stop grace (stacks in {log_dir}/iteration{i}_robot*.txt)", flush=True)
+    print(f"{deaf} of {5 * args.iterations} nodes deaf to Ctrl-C, {graced} stopped only by "
+          f"graph.stop_grace_s; logs in {log_dir}")
+    return 1 if deaf or graced else 0
 
 
 if __name__ == "__main__":
