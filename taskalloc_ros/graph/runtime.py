@@ -15,7 +15,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  #
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from ..core.config import load_config  # noqa: E402
-from .stop_signal import _stop, cleanup_started, on_signal, watch  # noqa: E402
+from .stop_signal import cleanup_started, on_signal, stopping, watch  # noqa: E402
 
 EXECUTORS = ("events", "single_threaded")
 
@@ -40,7 +40,7 @@ def spin_until(executor, predicate, timeout_s: float, step_s: float = 0.05) -> b
     """
     deadline = time.monotonic() + timeout_s
     while not predicate():
-        if _stop.is_set() or not executor.context.ok():
+        if stopping() or not executor.context.ok():
             raise ExternalShutdownException()
         left = deadline - time.monotonic()
         if left <= 0:
@@ -56,7 +56,7 @@ def spin_forever(executor, context=None) -> None:
     services or noticing Ctrl-C when run this way; spin_once serves everything.
     """
     context = context or rclpy.get_default_context()
-    while context.ok() and not _stop.is_set():
+    while context.ok() and not stopping():
         executor.spin_once(timeout_sec=0.1)
 
 
@@ -74,17 +74,17 @@ def run_node(node_factory, args=None) -> int:
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     node, executor, code = None, None, 0
     try:
-        if _stop.is_set():
+        if stopping():
             return 0
         watch(float(load_config()["graph"]["stop_grace_s"]),
               from_signal=not hasattr(node_factory, "run"))
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-        if _stop.is_set():
+        if stopping():
             return 0
         try:
             node = node_factory()
         except Exception:
-            if rclpy.ok() and not _stop.is_set():
+            if rclpy.ok() and not stopping():
                 raise
             return 0  # shut down (Ctrl-C, external shutdown) while the node was starting
         executor = make_executor(getattr(node, "executor_kind", "events"))
@@ -94,7 +94,7 @@ def run_node(node_factory, args=None) -> int:
             try:
                 code = int(node.run(executor) or 0)
             except Exception:
-                if rclpy.ok() and not _stop.is_set():
+                if rclpy.ok() and not stopping():
                     raise
                 code = 0  # shut down (Ctrl-C, external shutdown) while the node was working
         else:

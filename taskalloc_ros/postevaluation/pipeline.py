@@ -103,6 +103,11 @@ def postevaluation_config(run_dir: str | Path, overlays: Iterable[str | Path] = 
         cfg = load_config(run_dir / CONFIG, *overlays)
     except ConfigError as error:
         raise PostevaluationError(str(error)) from None
+    return held_out_config(cfg)
+
+
+def held_out_config(cfg: Config) -> Config:
+    """Return cfg as the held-out tests evaluate with it: common random numbers on."""
     return cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
                               source="post-evaluation (common random numbers)")
 

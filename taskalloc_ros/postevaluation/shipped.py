@@ -161,7 +161,7 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
     Evaluates it on the held-out stream (E = 80) for the stated M_bar and L_bar. Returns the
     YAML's path. Refuses to overwrite an existing group of that name unless force.
     """
-    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator, postevaluation_config
+    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator, held_out_config
 
     say = log or (lambda message: None)
     run_dir = Path(run_dir)
@@ -169,15 +169,15 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
         raise ShipError(f"{run_dir} is not a run folder ({CONFIG} missing)")
     try:
         run_cfg = load_config(run_dir / CONFIG)
-        cfg = postevaluation_config(run_dir)  # the same, with common random numbers on
-    except (ConfigError, RunError) as error:
+    except ConfigError as error:
         raise ShipError(str(error)) from None
-    condition, seed = cfg["evolution"]["condition"], int(cfg["evolution"]["seed"])
+    condition, seed = run_cfg["evolution"]["condition"], int(run_cfg["evolution"]["seed"])
     picked = pick_group(run_dir, kind, generation)
     if plastic:
         say(f"finding the most plastic agent of {condition} seed {seed}'s {kind} group "
             f"(generation {picked.generation}): each agent cloned, E = {2 * SEQUENCES_PER_TYPE}")
-        evaluator = HeldOutEvaluator(cfg, sel.postevaluation_sequences(SEQUENCES_PER_TYPE))
+        evaluator = HeldOutEvaluator(held_out_config(run_cfg),
+                                     sel.postevaluation_sequences(SEQUENCES_PER_TYPE))
         picked = most_plastic_clones(picked, evaluator)
     provenance = {"condition": condition,
                   "condition_label": CONDITION_LABELS.get(condition, condition),
@@ -213,7 +213,7 @@ def _write_shipped(group: np.ndarray, run_cfg: Config, provenance: dict, name: s
                    out_dir, provisional: bool, note: str, force: bool, say) -> Path:
     """Evaluate a group on the held-out stream and write its .npy and provenance YAML."""
     from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator
+    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator, held_out_config
 
     out_dir = Path(out_dir) if out_dir is not None else shipped_dir()
     if not name or "/" in name or name.startswith("."):
@@ -221,13 +221,11 @@ def _write_shipped(group: np.ndarray, run_cfg: Config, provenance: dict, name: s
     npy_path, yaml_path = out_dir / f"{name}.npy", out_dir / f"{name}.yaml"
     if not force and (npy_path.exists() or yaml_path.exists()):
         raise ShipError(f"{yaml_path} already exists (use --force to replace it)")
-    cfg = run_cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
-                                 source="post-evaluation (common random numbers)")
     sequences = sel.postevaluation_sequences(SEQUENCES_PER_TYPE)
     group = np.ascontiguousarray(group, dtype=np.float64)
     say(f"evaluating {name} on the held-out stream: {len(sequences)} t-sequences, "
         f"{3 * len(sequences)} trials")
-    scores = HeldOutEvaluator(cfg, sequences)(group[None])
+    scores = HeldOutEvaluator(held_out_config(run_cfg), sequences)(group[None])
     data = npy_bytes(group)
     info = {
         "name": name,
