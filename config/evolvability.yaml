@@ -213,7 +213,15 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
       world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
-    conditions: [single, clonal]
+    conditions: [single, clonal, multi]
+  rank_until_frozen_gain8_reevaluate_floor_swapped:
+    description: "diagnostic, not the paper: rank_until_frozen_gain8_floor_swapped with NSGA-II re-evaluating its parents every generation (evolution.multi_parent_scores reevaluate). Under the swapped greys evo-aclonal-single finds floor readers, but evo-aclonal-multi as published keeps lucky groups on its front (tenth screen: 8 distinct groups in the last 100 generations, in-run 4.47, held-out 3.11); tests whether re-evaluated parents let multi find them too"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      world: {nest_floor_env_a: 0.5, nest_floor_env_b: 1.0}
+    conditions: [multi]
   rank_until_frozen_gain5_wide8_floor_swapped:
     description: "diagnostic, not the paper: rank_until_frozen_gain5_wide8 (whose robots read the paper's floors the wrong way) with the two nest greys swapped, as rank_until_frozen_gain8_floor_swapped"
     config:

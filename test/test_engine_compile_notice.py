@@ -32,6 +32,14 @@ def test_an_empty_cache_is_cold_and_the_first_call_says_it_compiles(tmp_path):
     assert str(tmp_path / "empty") in done.stderr
 
 
+def test_a_cold_engine_says_it_compiles_once_per_process_when_told_first(tmp_path):
+    # as the main job does: announce, then evaluate (whose first call would announce again)
+    done = probe(tmp_path / "empty", "from taskalloc_ros.engine import batch; "
+                 "print(batch.announce_compile(), batch.announce_compile())")
+    assert done.stdout.split() == ["True", "False"]
+    assert done.stderr.count("compiling the batch engine") == 1
+
+
 def test_a_warm_cache_says_nothing_in_this_process_or_a_new_one():
     warm_engine()
     assert not batch.cache_is_cold()

@@ -61,6 +61,10 @@ def test_replay_group_records_an_mcap_that_reads_back_and_renders_a_gif(tmp_path
                               tuple(i for i, t in enumerate(r.task) if t == "P"))
     assert all(f.roles == ((), ()) for f in frames if f.phase == 1)
     assert "Env A" in frame_title(frames[0]) and "phase 1" in frame_title(frames[0])
+    # the nest is pictured in the grey the floor sensor reads: dark in Env A, light in Env B
+    greys = {env: {round(f.nest_grey, 5) for f in frames if f.environment == env}
+             for env in "AB"}
+    assert greys == {"A": {0.35}, "B": {0.675}}
 
 
 def test_taskalloc_record_writes_a_running_graphs_trials_and_render_draws_them(tmp_path):
@@ -131,3 +135,14 @@ def test_evolve_with_the_batch_engine_replays_the_best_group_through_the_graph(t
     assert run.returncode == 0, run.stderr
     log = run.stderr
     assert log.count("through the graph") == 2 and log.count("records identical") == 2, log
+
+
+def test_a_model_with_other_nest_greys_is_pictured_as_its_floor_sensor_reads_them():
+    from taskalloc_ros.graph.render import frames_from_evaluation
+
+    swapped = load_config(overrides={"world": {"nest_floor_env_a": 0.5, "nest_floor_env_b": 1.0}})
+    for cfg, grey_a, grey_b in ((load_config(), 0.35, 0.675), (swapped, 0.675, 0.35)):
+        frames = frames_from_evaluation(random_group(3), cfg.with_overrides(
+            {"trial": {"steps": 20}}), run_seed=1, stream=STREAM_DEMO, sequence="AB", every=10)
+        assert {(f.environment, round(f.nest_grey, 9)) for f in frames} == {
+            ("A", grey_a), ("B", grey_b)}

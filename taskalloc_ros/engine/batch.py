@@ -299,11 +299,16 @@ def cache_is_cold(dispatcher=None) -> bool:
         return False
 
 
+_announced = False  # whether this process has said it compiles (it says so once)
+
+
 def announce_compile(log=None) -> bool:
-    """Say on stderr (or through log) that the engine is about to compile, if it is; return
-    whether it did."""
-    if not cache_is_cold():
+    """Say on stderr (or through log) that the engine is about to compile, if it is and this
+    process has not said so yet; return whether it did."""
+    global _announced
+    if _announced or not cache_is_cold():
         return False
+    _announced = True
     message = COMPILE_MESSAGE.format(where=cache_dir())
     if log is None:
         print(message, file=sys.stderr, flush=True)

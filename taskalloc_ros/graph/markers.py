@@ -14,7 +14,18 @@ from visualization_msgs.msg import Marker, MarkerArray
 FRAME = "world"
 NEST_ID, GREEN_ID, RED_ID, LIMIT_ID, LABEL_ID, ROBOT_ID0, HEADING_ID0 = 0, 1, 2, 3, 4, 100, 200
 CM = 0.01
-NEST_GREY = {"A": 0.35, "B": 0.75}  # dark grey in Env A, light grey in Env B
+
+
+def nest_grey(floor_reading: float) -> float:
+    """Return the grey level (0 black .. 1 white) that pictures a nest floor the floor sensor
+    reads as floor_reading (0 white, 1/2 light grey, 1 dark grey: 0.675 and 0.35)."""
+    return 1.0 - 0.65 * float(floor_reading)
+
+
+def nest_grey_of(params, environment: str) -> float:
+    """Return the grey level of a trial's nest under its model (the floor reading of Env A or
+    B, as the model's floor sensor reads it: a model with other greys is pictured as it is)."""
+    return nest_grey(params.floor_env_a if environment == "A" else params.floor_env_b)
 
 
 def _marker(mid, kind, stamp, ns):
@@ -77,7 +88,7 @@ def world_markers(trial, stamp, body_radius_cm: float, arena_limit_cm: float,
     nest = _marker(NEST_ID, Marker.CYLINDER, stamp, "nest")
     nest.scale.x = nest.scale.y = 2 * d.nest_radius * CM
     nest.scale.z = 0.001
-    grey = NEST_GREY[trial.environment]
+    grey = nest_grey_of(trial.model.params, trial.environment)
     _color(nest, grey, grey, grey)
     out.markers.append(nest)
     for mid, (x, y), on, rgb in ((GREEN_ID, (0.0, 0.0), green, (0, 1, 0)),

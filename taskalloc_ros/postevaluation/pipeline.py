@@ -106,10 +106,7 @@ def postevaluation_config(run_dir: str | Path, overlays: Iterable[str | Path] = 
     return held_out_config(cfg)
 
 
-def held_out_config(cfg: Config) -> Config:
-    """Return cfg as the held-out tests evaluate with it: common random numbers on."""
-    return cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
-                              source="post-evaluation (common random numbers)")
+held_out_config = sel.held_out_config
 
 
 def relevant_values(cfg: Config, stage: str) -> dict:

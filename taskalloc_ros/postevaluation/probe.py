@@ -33,7 +33,7 @@ from taskalloc_ros.core.ctrnn import N_GENES, W_SENSOR, CTRNNController, check_g
 from taskalloc_ros.core.params import FLOOR, N_RAW, RAW_CHANNELS
 from taskalloc_ros.evolution.run import CONFIG, RunError, load_results
 from taskalloc_ros.postevaluation.evolvability import behaviour, floor_reading
-from taskalloc_ros.postevaluation.selection import postevaluation_sequences
+from taskalloc_ros.postevaluation.selection import held_out_config, postevaluation_sequences
 from taskalloc_ros.storage import csv_bytes, json_bytes, write_atomic
 
 PROBE_STEPS = 50            # 5 s of the 0.1 s control cycle: long enough for tau up to ~20 steps
@@ -246,8 +246,7 @@ def environment_behaviour(group: np.ndarray, cfg: Config, per_type: int = PER_TY
     from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
 
     sequences = postevaluation_sequences(per_type)
-    cfg = cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
-                             source="probe (held-out evaluation)")
+    cfg = held_out_config(cfg)
     evaluation = evaluate_groups(group[None], cfg, run_seed=int(cfg["evolution"]["seed"]),
                                  generation=0, stream=STREAM_POSTEVALUATION,
                                  sequences=sequences, engine="batch")

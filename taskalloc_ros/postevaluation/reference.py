@@ -92,11 +92,6 @@ class Trials:
                 f"t-sequences ({6 * n} trials), common random numbers")
 
 
-def _held_out(cfg: Config) -> Config:
-    return cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
-                              source="reference points (common random numbers)")
-
-
 def _cache_key(name: str, cfg: Config, trials: Trials) -> str:
     model = {s: cfg[s] for s in ("world", "robot", "sensors", "ctrnn", "trial")}
     text = json.dumps([VERSION, name, model, trials.run_seed, trials.stream, trials.generation,
@@ -139,7 +134,7 @@ def reference_points(shipped: Iterable[ShippedGroup], trials: Trials, *,
         blocks[key]["groups"].append(group)
     rows = []
     for key, block in blocks.items():
-        cfg = _held_out(block["cfg"])
+        cfg = sel.held_out_config(block["cfg"])
         for name in (STAY_HOME, RULE_BASED):
             cache_key = _cache_key(name, cfg, trials)
             if cache_key not in stored:
@@ -153,7 +148,7 @@ def reference_points(shipped: Iterable[ShippedGroup], trials: Trials, *,
             rows.append(_row(key, "reference", name, value["M_bar"], value["L_bar"],
                              models=", ".join(block["labels"])))
         for group in block["groups"]:
-            result = evaluate_groups(group.group[None], _held_out(group.cfg),
+            result = evaluate_groups(group.group[None], sel.held_out_config(group.cfg),
                                      run_seed=trials.run_seed, generation=trials.generation,
                                      stream=trials.stream, sequences=trials.sequences,
                                      engine="batch")

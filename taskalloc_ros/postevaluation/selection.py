@@ -168,3 +168,10 @@ def trajectory_generations(total: int, every: int) -> np.ndarray:
 def percent_of_optimum(values) -> np.ndarray:
     """Return M_bar or M_ev values as percentages of the optimum 7."""
     return 100.0 * np.asarray(values, dtype=np.float64) / M_OPTIMUM
+
+
+def held_out_config(cfg):
+    """Return cfg (a Config) as every held-out evaluation uses it: common random numbers on
+    (the post-evaluation's tests, shipped groups, reference points, probes)."""
+    return cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
+                              source="held-out evaluation (common random numbers)")

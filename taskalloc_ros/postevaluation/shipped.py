@@ -378,8 +378,7 @@ def reevaluate(shipped: ShippedGroup):
 
     post = shipped.info["postevaluation"]
     sequences = sel.postevaluation_sequences(int(post["sequences_per_type"]))
-    cfg = shipped.cfg.with_overrides({"evaluation": {"common_random_numbers": True}},
-                                     source="held-out evaluation")
+    cfg = sel.held_out_config(shipped.cfg)
     return evaluate_groups(shipped.group[None], cfg, run_seed=int(post["run_seed"]),
                            generation=int(post.get("draw_generation", 0)),
                            stream=int(post["stream"]), sequences=sequences, engine="batch")
