@@ -551,45 +551,6 @@ def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same
     assert sigmoid(800.0) == 1.0 and 0.0 < sigmoid(-800.0) < 1e-300 and sigmoid(0.0) == 0.5
 
 
-def test_sensor_rows_of_cached_inputs_give_the_bits_that_sigma_computes():
-    from taskalloc_ros.core.ctrnn import N_SCRATCH, RATE_AT_HALF, decode_group, sensor_neurons
-    from taskalloc_ros.core.params import sensor_neuron_table
-
-    table, counts = sensor_neuron_table(CFG)
-    genes = np.random.default_rng(11).uniform(size=(6, N_GENES))
-    phys = decode_group(genes, CFG)
-    raw = np.zeros((6, 18))
-    raw[:, FLOOR] = [0.0, 0.5, 1.0, 0.5, 1.0, 0.0]
-    raw[:, CAMERA] = [1.0, 0.0, 1.0, 0.0, 1.0, 1.0]
-    cached = np.zeros((N_SCRATCH, 6))
-    sensor_neurons(phys, raw, table, counts, cached)                      # every row cached
-    raw[5, FLOOR] = raw[5, CAMERA] = 0.25                                 # one lane computes
-    computed = np.zeros((N_SCRATCH, 6))
-    sensor_neurons(phys, raw, table, counts, computed)
-    assert np.array_equal(cached[:, :5], computed[:, :5])
-    floor_row = int(np.flatnonzero(table[:, 0] == FLOOR)[0])
-    assert np.array_equal(cached[floor_row, [1, 3]], phys[RATE_AT_HALF, [1, 3]])
-    assert not np.array_equal(cached[floor_row, 5], computed[floor_row, 5])
-
-
-@pytest.mark.engine
-def test_power_of_two_compiled_writes_the_same_double_as_ldexp_for_every_normal_exponent():
-    from numba import njit
-
-    from taskalloc_ros.core.jit import power_of_two
-
-    @njit
-    def compiled(exponents, out):
-        for i in range(exponents.shape[0]):
-            out[i] = power_of_two(exponents[i])
-
-    exponents = np.arange(-1022, 1024)
-    out = np.empty(exponents.shape[0])
-    compiled(exponents, out)
-    assert np.array_equal(out, [power_of_two(int(e)) for e in exponents])
-    assert np.array_equal(out, np.ldexp(1.0, exponents)) and out[1022] == 1.0
-
-
 @pytest.mark.parametrize("genes, reason", [
     (np.full(102, 0.5), "103"),
     (np.r_[np.full(102, 0.5), np.nan], "finite"),

@@ -11,10 +11,9 @@ Gene layout (103 genes in [0, 1]), and the same layout for the decoded parameter
     [101]     beta_O, the bias shared by the motor neurons
     [102]     gain g of the sensor neurons
 Weights and biases map linearly to their ranges, tau = 10^(a + (b - a) * gene), g linearly.
-The decoded vector carries eight more entries: dT / tau of each inter-neuron, and the sensor
-firing rate for inputs 0, 1/2 and 1 (a camera bit is always 0 or 1, the paper's floor 0, 1/2 or
-1: rows whose inputs are all such values take the rate from here instead of computing sigma
-again; the same bits either way).
+The decoded vector carries seven more entries: dT / tau of each inter-neuron, and the sensor
+firing rate for inputs 0 and 1 (a camera bit is always one of these: rows of such inputs take
+the rate from here instead of computing sigma again; the same bits either way).
 
 The network functions work on *lanes*, one per robot: decoded parameters (N_DECODED, L),
 state (N_STATE, L) and scratch (N_SCRATCH, L) have one column per robot, so every loop over
@@ -42,8 +41,8 @@ BETA_INTER = slice(96, 101)
 BETA_O = 101
 GAIN = 102
 DT_OVER_TAU = slice(103, 108)
-RATE_AT_0, RATE_AT_HALF, RATE_AT_1 = 108, 109, 110
-N_DECODED = 111
+RATE_AT_0, RATE_AT_1 = 108, 109
+N_DECODED = 110
 N_STATE = 2 * N_INTER  # rows: potentials y, then the firing rates sigma(y + beta) they give
 N_RATES = N_SENSOR_NEURONS + N_INTER  # the firing rates that feed the inter-neurons
 N_SCRATCH = N_RATES + N_MOTOR  # rows: those rates, then the motor neurons' inputs
@@ -78,7 +77,6 @@ def decode_genotype(genes, cfg: Config) -> np.ndarray:
     phys[GAIN] = k_lo + (k_hi - k_lo) * g[GAIN]
     phys[DT_OVER_TAU] = float(ctrnn["dt"]) / phys[TAU]
     phys[RATE_AT_0] = sigmoid(phys[GAIN] * 0.0 + phys[BETA_I])
-    phys[RATE_AT_HALF] = sigmoid(phys[GAIN] * 0.5 + phys[BETA_I])
     phys[RATE_AT_1] = sigmoid(phys[GAIN] * 1.0 + phys[BETA_I])
     return phys
 
@@ -102,7 +100,7 @@ def sensor_neurons(phys, raw, table, counts, scratch):
     """Write sigma(g I_j + beta_I) of the 11 sensor neurons of every lane into scratch[0:11] (eq 1).
 
     I_j is the mean of the raw channels the config table gives sensor neuron j. A row whose
-    inputs are all 0, 1/2 or 1 (camera bits, the floor) takes the rates decoded for them.
+    inputs are all 0 or 1 (camera bits) takes the rates decoded for those inputs.
     """
     lanes = raw.shape[0]
     for j in range(N_SENSOR_NEURONS):
@@ -114,16 +112,12 @@ def sensor_neurons(phys, raw, table, counts, scratch):
                 scratch[j, lane] += raw[lane, channel]
         others = 0
         for lane in range(lanes):
-            value = scratch[j, lane] / counts[j]
-            scratch[j, lane] = value
-            others += (value != 0.0) & (value != 0.5) & (value != 1.0)
+            scratch[j, lane] = scratch[j, lane] / counts[j]
+            others += (scratch[j, lane] != 0.0) & (scratch[j, lane] != 1.0)
         if others == 0:
             for lane in range(lanes):
-                value = scratch[j, lane]
-                if value == 0.0:
+                if scratch[j, lane] == 0.0:
                     scratch[j, lane] = phys[RATE_AT_0, lane]
-                elif value == 0.5:
-                    scratch[j, lane] = phys[RATE_AT_HALF, lane]
                 else:
                     scratch[j, lane] = phys[RATE_AT_1, lane]
             continue

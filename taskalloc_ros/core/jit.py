@@ -9,11 +9,7 @@ sees whole loop bodies. Small scalar functions (`@jitable`) are left to LLVM, wh
 them on its own.
 """
 
-import math
-
-from llvmlite import ir
-from numba.core import types
-from numba.extending import intrinsic, overload, register_jitable
+from numba.extending import register_jitable
 
 jitable = register_jitable
 
@@ -26,28 +22,3 @@ def jitable_arrays(fn):
     several functions inlines only the first of them.
     """
     return register_jitable(inline="always")(fn)
-
-
-def power_of_two(e):
-    """Return 2^e exactly, for a whole e with -1022 <= e <= 1023 (a normal double).
-
-    Plain Python computes it with `math.ldexp`; compiled code writes the exponent field
-    instead (no table to gather from, so the loops that call it stay vector loops). Both give
-    the one double that is 2^e.
-    """
-    return math.ldexp(1.0, e)
-
-
-@intrinsic
-def _double_from_bits(typingctx, bits):
-    """Reinterpret an int64's bits as a float64 (compiled code only)."""
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-    return types.float64(types.int64), codegen
-
-
-@overload(power_of_two, inline="always")
-def _power_of_two_compiled(e):
-    def impl(e):
-        return _double_from_bits((e + 1023) << 52)
-    return impl

@@ -10,9 +10,8 @@ code carry out identically:
     e^x = 2^(k/64) * e^r,   k = round(64 x / ln 2),   r = x - k ln(2)/64,   |r| <= ln(2)/128,
 
 with e^r - 1 a degree-5 Taylor polynomial (truncation error below 2^-54), ln(2)/64 split in a
-high part whose product with k is exact and a low part, 2^(j/64) from a table computed with
-60-digit decimal arithmetic, so correctly rounded on every machine, and 2^(k >> 6) exact
-(`jit.power_of_two`: written into the exponent field in compiled code). The result is within 1 ulp
+high part whose product with k is exact and a low part, and 2^(j/64) from a table computed with
+60-digit decimal arithmetic, so correctly rounded on every machine. The result is within 1 ulp
 of the exact exponential (`test_core_model` checks it against a 100-digit reference).
 
 Arguments of sigma are clamped to [-700, 700]: beyond +37 sigma is 1.0 to double precision
@@ -26,7 +25,7 @@ from decimal import Decimal, localcontext
 
 import numpy as np
 
-from .jit import jitable, jitable_arrays, power_of_two
+from .jit import jitable, jitable_arrays
 
 TABLE_BITS = 6
 TABLE_SIZE = 1 << TABLE_BITS
@@ -46,6 +45,9 @@ def _exact_tables():
 
 
 POW2_FRACTIONS, INV_STEP, STEP_HI, STEP_LO, LN10 = _exact_tables()
+# 2^e for every e that e^x needs on the clamped domain (k >> 6 spans about +-1010).
+POW2_MIN_EXPONENT = -1012
+POW2 = np.array([math.ldexp(1.0, e) for e in range(POW2_MIN_EXPONENT, 1012)])
 
 
 @jitable
@@ -55,7 +57,7 @@ def exponential(x):
     r = (x - k * STEP_HI) - k * STEP_LO
     e_r_minus_1 = r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))))
     scale = POW2_FRACTIONS[k & (TABLE_SIZE - 1)]
-    return (scale + scale * e_r_minus_1) * power_of_two(k >> TABLE_BITS)  # |k >> 6| <= 1011
+    return (scale + scale * e_r_minus_1) * POW2[(k >> TABLE_BITS) - POW2_MIN_EXPONENT]
 
 
 def power_of_ten(x: float) -> float:

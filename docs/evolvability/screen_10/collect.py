@@ -1,0 +1,47 @@
+"""Collect the tenth screen's table (screen_10/runs.csv) from the runs' folders.
+
+python docs/evolvability/screen_10/collect.py runs/evo > docs/evolvability/screen_10/runs.csv
+Per run: the generation at which the running median (25) of the in-run best M_bar first
+reaches 3.5 / 4.5 / 5.5, the final generation's best group on the held-out stream
+(evolvability.json, E = 80), and the best-group test of `taskalloc postevaluate --config
+config/postevaluation_light.yaml` (the last 100 generations' best groups, held-out, E = 80).
+"""
+import csv
+import json
+import statistics
+import sys
+from pathlib import Path
+
+RUNS = [("rank_until_frozen_gain8_floor_swapped", "single", s) for s in (1, 2, 3)] + [
+    ("rank_until_frozen_gain8_floor_swapped", "multi", 1),
+    ("rank_until_frozen_gain8_reevaluate_floor_swapped", "multi", 1)]
+
+
+def first_reaching(values, threshold, window=25):
+    for i in range(len(values)):
+        if statistics.median(values[max(0, i - window + 1):i + 1]) >= threshold:
+            return i
+    return ""
+
+
+def main(root: Path) -> None:
+    out = csv.writer(sys.stdout)
+    out.writerow(["variant", "condition", "seed", "generations", "first_3.5", "first_4.5",
+                  "first_5.5", "final_M_bar", "final_correct_A", "final_correct_B",
+                  "best_group_M_bar", "best_group_L_bar", "best_group_generation",
+                  "distinct_groups_tested"])
+    for variant, condition, seed in RUNS:
+        run = root / variant / condition / f"seed_{seed}"
+        with open(run / "generations.csv") as f:
+            best = [float(r["best_M_bar"]) for r in csv.DictReader(f)]
+        final = json.loads((run / "evolvability.json").read_text())["final"]
+        group = json.loads((run / "postevaluation" / "summary.json").read_text())["best_group"]
+        out.writerow([variant, condition, seed, len(best)] +
+                     [first_reaching(best, x) for x in (3.5, 4.5, 5.5)] +
+                     [round(final["M_bar"], 4), round(final["correct_A"], 3),
+                      round(final["correct_B"], 3), round(group["M_bar"], 4),
+                      round(group["L_bar"], 4), group["generation"], group["distinct"]])
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]))
