@@ -298,7 +298,8 @@ def test_a_ctrl_c_swallowed_during_a_nodes_imports_still_stops_it():
     # node must not then start and spin on, deaf to it. Here the swallowing is done by hand.
     code = """
 import signal
-import taskalloc_ros.nodes
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as from a terminal, even if this
+import taskalloc_ros.nodes                                # test runs with Ctrl-C ignored
 from taskalloc_ros.graph.stop_signal import stopping
 try:
     signal.raise_signal(signal.SIGINT)
