@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .markers import (CM, GREEN_ID, LABEL_ID, LIMIT_ID, NEST_ID, RED_ID, nest_grey, nest_grey_of,
+from .markers import (CM, GREEN_ID, LABEL_ID, LIMIT_ID, NEST_ID, RED_ID, nest_grey_of,
                       poses_from_markers, roles_so_far, status_label)
 
 LABEL_RE = re.compile(
@@ -38,9 +38,9 @@ class Frame:
     red_on: bool
     limit: tuple            # arena limit circle: centre (x, y) and radius, cm
     poses: np.ndarray       # (R, 3): x, y (cm), heading
+    nest_grey: float        # grey level of the nest floor as its model reads it (markers.nest_grey)
     frozen: np.ndarray = field(default=None)  # (R,) bool
     roles: tuple | None = None  # (foragers, patrollers) so far (markers.roles_so_far), or None
-    nest_grey: float | None = None  # grey level of the nest floor (markers.nest_grey), or None
 
 
 def frames_from_mcap(path: str | Path) -> list[Frame]:
@@ -65,9 +65,8 @@ def frames_from_mcap(path: str | Path) -> list[Frame]:
             by_id[NEST_ID].scale.x / 2 / CM, (red.pose.position.x / CM, red.pose.position.y / CM),
             by_id[GREEN_ID].color.a > 0.5, red.color.a > 0.5,
             (centre[0], centre[1], math.hypot(xs[0] - centre[0], ys[0] - centre[1])),
-            np.array([robots[r][:3] for r in sorted(robots)]),
-            np.array([robots[r][3] for r in sorted(robots)]), roles,
-            float(by_id[NEST_ID].color.r)))
+            np.array([robots[r][:3] for r in sorted(robots)]), float(by_id[NEST_ID].color.r),
+            np.array([robots[r][3] for r in sorted(robots)]), roles))
     return frames
 
 
@@ -98,8 +97,8 @@ def frames_from_evaluation(group, cfg, *, run_seed: int, stream: int, sequence: 
                 frames.append(Frame((0, sequence_index, v), env, trial.phase, trial.step,
                                     d.nest_radius, (d.light_x, d.light_y), green, red,
                                     (d.light_x / 2, d.light_y / 2, limit_r), trial.poses.copy(),
-                                    trial.frozen.copy(), tuple(roles_so_far(trial)[:2]),
-                                    nest_grey_of(model.params, env)))
+                                    nest_grey_of(model.params, env), trial.frozen.copy(),
+                                    tuple(roles_so_far(trial)[:2])))
             if trial.done:
                 break
             raw = trial.read_sensors()
@@ -162,9 +161,7 @@ def render_gif(frames: list[Frame], out: str | Path, *, fps: int = 15, every: in
         ax.set_xticks([])
         ax.set_yticks([])
         ax.add_patch(Circle((cx, cy), lr, fill=False, ls="--", color="0.6"))
-        grey = str(f.nest_grey if f.nest_grey is not None
-                   else nest_grey({"A": 1.0, "B": 0.5}.get(f.environment, 0.75)))
-        ax.add_patch(Circle((0, 0), f.nest_radius, color=grey, alpha=0.8))
+        ax.add_patch(Circle((0, 0), f.nest_radius, color=str(f.nest_grey), alpha=0.8))
         ax.add_patch(Circle((0, 0), 4, color="lime" if f.green_on else "#cfe8cf", zorder=3))
         ax.add_patch(Circle(f.light, 4, color="red" if f.red_on else "#f0cccc", zorder=3))
         ax.add_patch(Circle(f.light, 45, fill=False, ls=":", color="red", alpha=0.5))

@@ -103,10 +103,7 @@ def postevaluation_config(run_dir: str | Path, overlays: Iterable[str | Path] = 
         cfg = load_config(run_dir / CONFIG, *overlays)
     except ConfigError as error:
         raise PostevaluationError(str(error)) from None
-    return held_out_config(cfg)
-
-
-held_out_config = sel.held_out_config
+    return sel.held_out_config(cfg)
 
 
 def relevant_values(cfg: Config, stage: str) -> dict:

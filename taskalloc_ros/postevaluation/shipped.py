@@ -161,7 +161,7 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
     Evaluates it on the held-out stream (E = 80) for the stated M_bar and L_bar. Returns the
     YAML's path. Refuses to overwrite an existing group of that name unless force.
     """
-    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator, held_out_config
+    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator
 
     say = log or (lambda message: None)
     run_dir = Path(run_dir)
@@ -176,7 +176,7 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
     if plastic:
         say(f"finding the most plastic agent of {condition} seed {seed}'s {kind} group "
             f"(generation {picked.generation}): each agent cloned, E = {2 * SEQUENCES_PER_TYPE}")
-        evaluator = HeldOutEvaluator(held_out_config(run_cfg),
+        evaluator = HeldOutEvaluator(sel.held_out_config(run_cfg),
                                      sel.postevaluation_sequences(SEQUENCES_PER_TYPE))
         picked = most_plastic_clones(picked, evaluator)
     provenance = {"condition": condition,
@@ -213,7 +213,7 @@ def _write_shipped(group: np.ndarray, run_cfg: Config, provenance: dict, name: s
                    out_dir, provisional: bool, note: str, force: bool, say) -> Path:
     """Evaluate a group on the held-out stream and write its .npy and provenance YAML."""
     from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator, held_out_config
+    from taskalloc_ros.postevaluation.pipeline import HeldOutEvaluator
 
     out_dir = Path(out_dir) if out_dir is not None else shipped_dir()
     if not name or "/" in name or name.startswith("."):
@@ -225,7 +225,7 @@ def _write_shipped(group: np.ndarray, run_cfg: Config, provenance: dict, name: s
     group = np.ascontiguousarray(group, dtype=np.float64)
     say(f"evaluating {name} on the held-out stream: {len(sequences)} t-sequences, "
         f"{3 * len(sequences)} trials")
-    scores = HeldOutEvaluator(held_out_config(run_cfg), sequences)(group[None])
+    scores = HeldOutEvaluator(sel.held_out_config(run_cfg), sequences)(group[None])
     data = npy_bytes(group)
     info = {
         "name": name,

@@ -8,20 +8,15 @@ config/postevaluation_light.yaml` (the last 100 generations' best groups, held-o
 """
 import csv
 import json
-import statistics
 import sys
 from pathlib import Path
+
+from taskalloc_ros.postevaluation.evolvability import (best_M_bar_per_generation, first_reaching,
+                                                       running_median)
 
 RUNS = [("rank_until_frozen_gain8_floor_swapped", "single", s) for s in (1, 2, 3)] + [
     ("rank_until_frozen_gain8_floor_swapped", "multi", 1),
     ("rank_until_frozen_gain8_reevaluate_floor_swapped", "multi", 1)]
-
-
-def first_reaching(values, threshold, window=25):
-    for i in range(len(values)):
-        if statistics.median(values[max(0, i - window + 1):i + 1]) >= threshold:
-            return i
-    return ""
 
 
 def main(root: Path) -> None:
@@ -32,12 +27,11 @@ def main(root: Path) -> None:
                   "distinct_groups_tested"])
     for variant, condition, seed in RUNS:
         run = root / variant / condition / f"seed_{seed}"
-        with open(run / "generations.csv") as f:
-            best = [float(r["best_M_bar"]) for r in csv.DictReader(f)]
+        best = running_median(best_M_bar_per_generation(run), 25)
         final = json.loads((run / "evolvability.json").read_text())["final"]
         group = json.loads((run / "postevaluation" / "summary.json").read_text())["best_group"]
         out.writerow([variant, condition, seed, len(best)] +
-                     [first_reaching(best, x) for x in (3.5, 4.5, 5.5)] +
+                     [("" if (g := first_reaching(best, x)) is None else g) for x in (3.5, 4.5, 5.5)] +
                      [round(final["M_bar"], 4), round(final["correct_A"], 3),
                       round(final["correct_B"], 3), round(group["M_bar"], 4),
                       round(group["L_bar"], 4), group["generation"], group["distinct"]])
