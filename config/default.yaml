@@ -421,7 +421,7 @@ graph:
     description: Nodes run the core's per-step functions compiled with numba (same numbers as the plain core, about 15x faster).
   stop_grace_s:
     default: 5.0
-    description: "A node process still running this long after Ctrl-C or SIGTERM (a node that finishes its own work first, the manager: after its clean-up began) prints every thread's stack on stderr and exits (graph/stop_signal.py; read from the defaults when the node starts)."
+    description: "A node process still running this long after Ctrl-C or SIGTERM (a node that finishes its own work first, the manager: after its clean-up began) prints every thread's stack on stderr and exits (graph/stop_signal.py; the default applies until the node has read its own config, overlays included)."
     min: 0.1
   executor:
     default: events

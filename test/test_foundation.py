@@ -317,6 +317,23 @@ print("RC", mod.main([]), "BUILT", len(built))
     assert "FLAG True" in r.stdout and "RC 0 BUILT 0" in r.stdout, r.stdout + r.stderr
 
 
+def _stuck_node_after_ctrl_c(code, started, grace):
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    lines = []
+    for line in p.stderr:          # wait until it spins
+        lines.append(line)
+        if started in line:
+            break
+    start = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rest = p.communicate(timeout=grace + 30)[1]
+    took = time.monotonic() - start
+    assert p.returncode == 0, "".join(lines) + rest
+    assert f"still running {grace:g} s after the stop signal" in rest, "".join(lines) + rest
+    assert "<lambda>" in rest and took >= grace            # its stack, printed after the grace
+
+
 def test_a_node_stuck_after_ctrl_c_exits_after_the_grace_period_with_its_stacks():
     # The last resort of graph/stop_signal.watch: here the node's spin loop is made deaf by
     # hand (a sleep that the stop flag does not end); the process must still end, and say why.
@@ -327,18 +344,21 @@ runtime.spin_forever = lambda executor, context=None: time.sleep(120)
 import taskalloc_ros.nodes.rule_based_controller as mod
 mod.main([])
 """
-    grace = load_config()["graph"]["stop_grace_s"]
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    lines = []
-    for line in p.stderr:          # wait until it spins
-        lines.append(line)
-        if "rule_based_controller started" in line:
-            break
-    start = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    rest = p.communicate(timeout=grace + 30)[1]
-    took = time.monotonic() - start
-    assert p.returncode == 0, "".join(lines) + rest
-    assert f"still running {grace:g} s after the stop signal" in rest
-    assert "<lambda>" in rest and took >= grace            # its stack, printed after the grace
+    _stuck_node_after_ctrl_c(code, "rule_based_controller started",
+                             load_config()["graph"]["stop_grace_s"])
+
+
+def test_a_nodes_config_overlay_sets_its_stop_grace(tmp_path):
+    # graph.stop_grace_s flows from the node's own config (its `config` overlays), not only
+    # from default.yaml: a controller given an overlay waits the overlay's grace.
+    grace = load_config()["graph"]["stop_grace_s"] / 4
+    overlay = tmp_path / "grace.yaml"
+    overlay.write_text(f"graph: {{stop_grace_s: {grace}, compiled: false}}\n")
+    code = f"""
+import time
+from taskalloc_ros.graph import runtime
+runtime.spin_forever = lambda executor, context=None: time.sleep(120)
+import taskalloc_ros.nodes.controller as mod
+mod.main(["--ros-args", "-p", "config:=['{overlay}']"])
+"""
+    _stuck_node_after_ctrl_c(code, "controller started", grace)

@@ -15,7 +15,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  #
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from ..core.config import load_config  # noqa: E402
-from .stop_signal import cleanup_started, on_signal, stopping, watch  # noqa: E402
+from .stop_signal import cleanup_started, on_signal, set_grace, stopping, watch  # noqa: E402
 
 EXECUTORS = ("events", "single_threaded")
 
@@ -160,7 +160,12 @@ def declare(node, name: str, default, description: str, *, low=None, high=None,
 
 
 def declare_config(node):
-    """Declare the `config` parameter (overlay files over default.yaml) and return the Config."""
+    """Declare the `config` parameter (overlay files over default.yaml) and return the Config.
+
+    The overlays' graph.stop_grace_s replaces the default one that run_node's watch began with.
+    """
     paths = declare(node, "config", [], "Config overlays, applied in order over default.yaml.",
                     array_of="string")
-    return load_config(*[p for p in paths if p])
+    cfg = load_config(*[p for p in paths if p])
+    set_grace(cfg["graph"]["stop_grace_s"])
+    return cfg

@@ -10,7 +10,8 @@ swaps in `on_signal`, which only sets it, and stops at once if it is set already
 `watch(grace_s)` (run_node) is the last resort: a thread woken by the signal itself (through
 `signal.set_wakeup_fd`, so even while the main thread is blocked in rclpy's C++) that, if the
 process has not ended `grace_s` after the signal (or after its clean-up began, for nodes that
-finish their own work first), prints every thread's stack and exits.
+finish their own work first), prints every thread's stack and exits. A node that reads its
+own config (overlays) sets its grace with `set_grace` (runtime.declare_config).
 """
 import faulthandler
 import os
@@ -46,6 +47,12 @@ def record_early() -> None:
 
 _cleanup = threading.Event()
 _watching = False
+_grace_s = [None]  # watch() sets it (graph.stop_grace_s)
+
+
+def set_grace(grace_s: float) -> None:
+    """Set how long the watch waits (graph.stop_grace_s of the node's own config)."""
+    _grace_s[0] = float(grace_s)
 
 
 def cleanup_started() -> None:
@@ -63,6 +70,7 @@ def watch(grace_s: float, *, from_signal: bool) -> None:
     if _watching:
         return
     _watching = True
+    set_grace(grace_s)
     read_fd, write_fd = os.pipe()
     os.set_blocking(write_fd, False)
     signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
@@ -72,8 +80,9 @@ def watch(grace_s: float, *, from_signal: bool) -> None:
         _stop.set()
         if not from_signal:
             _cleanup.wait()
-        time.sleep(grace_s)
-        sys.stderr.write(f"[{os.getpid()}] still running {grace_s:g} s after the stop signal"
+        grace = _grace_s[0]
+        time.sleep(grace)
+        sys.stderr.write(f"[{os.getpid()}] still running {grace:g} s after the stop signal"
                          f"{'' if from_signal else ' and the start of its clean-up'} "
                          "(graph.stop_grace_s); every thread's stack, then exit:\n")
         sys.stderr.flush()
