@@ -1,10 +1,11 @@
-"""Collect the tenth screen's table (screen_10/runs.csv) from the runs' folders.
+"""Collect a screen's table (one row per run) from the runs' folders.
 
-python docs/evolvability/screen_10/collect.py runs/evo > docs/evolvability/screen_10/runs.csv
-Per run: the generation at which the running median (25) of the in-run best M_bar first
-reaches 3.5 / 4.5 / 5.5, the final generation's best group on the held-out stream
-(evolvability.json, E = 80), and the best-group test of `taskalloc postevaluate --config
-config/postevaluation_light.yaml` (the last 100 generations' best groups, held-out, E = 80).
+python docs/evolvability/collect_runs.py runs/evo VARIANT/CONDITION/SEED ... > runs.csv
+(e.g. rank_until_frozen_gain8_floor_swapped/single/1). Per run: the generation at which the
+running median (25) of the in-run best M_bar first reaches 3.5 / 4.5 / 5.5, the final
+generation's best group on the held-out stream (evolvability.json, E = 80), and the
+best-group test of `taskalloc postevaluate --config config/postevaluation_light.yaml`
+(the last 100 generations' best groups, held-out, E = 80).
 """
 import csv
 import json
@@ -14,18 +15,15 @@ from pathlib import Path
 from taskalloc_ros.postevaluation.evolvability import (best_M_bar_per_generation, first_reaching,
                                                        running_median)
 
-RUNS = [("rank_until_frozen_gain8_floor_swapped", "single", s) for s in (1, 2, 3)] + [
-    ("rank_until_frozen_gain8_floor_swapped", "multi", 1),
-    ("rank_until_frozen_gain8_reevaluate_floor_swapped", "multi", 1)]
 
-
-def main(root: Path) -> None:
+def main(root: Path, runs: list[str]) -> None:
     out = csv.writer(sys.stdout)
     out.writerow(["variant", "condition", "seed", "generations", "first_3.5", "first_4.5",
                   "first_5.5", "final_M_bar", "final_correct_A", "final_correct_B",
                   "best_group_M_bar", "best_group_L_bar", "best_group_generation",
                   "distinct_groups_tested"])
-    for variant, condition, seed in RUNS:
+    for name in runs:
+        variant, condition, seed = name.split("/")
         run = root / variant / condition / f"seed_{seed}"
         best = running_median(best_M_bar_per_generation(run), 25)
         final = json.loads((run / "evolvability.json").read_text())["final"]
@@ -38,4 +36,6 @@ def main(root: Path) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]))
+    if len(sys.argv) < 3:
+        raise SystemExit("usage: collect_runs.py ROOT VARIANT/CONDITION/SEED ...")
+    main(Path(sys.argv[1]), sys.argv[2:])
