@@ -281,8 +281,8 @@ evolution:
     description: "[open point] evo-aclonal-single and evo-aclonal-multi (Sections 6.2, 6.3): how a new group's genotypes are bred from the selected old groups (roulette wheel among the best 60 in single, binary tournaments in multi). recomposed = as written, each new genotype from groups selected for it alone (a random member of one, crossed with probability 0.3 with a random member of another); per_group = two groups selected once per new group ('this process is repeated to form the new groups', Section 6.2), each of its genotypes from a random member of the first (crossed with a random member of the second); kept_teams = a diagnostic, not the paper: member r of the new group from member r of the first group (crossed with member r of the second), so teams are inherited whole."
     choices: [recomposed, per_group, kept_teams]
   multi_parent_scores:
-    default: keep
-    description: "[open point] evo-aclonal-multi: parents keep the scores they were told (keep, NSGA-II as published) or are re-evaluated with the offspring every generation on the same trial seeds (reevaluate: twice the evaluations)."
+    default: reevaluate
+    description: "[open point 13] evo-aclonal-multi: parents are re-evaluated with the offspring every generation on the same trial seeds (reevaluate: twice the evaluations; a group scored high by one lucky evaluation does not stay on the front) or keep the scores they were told (keep, Deb et al.'s NSGA-II for noise-free scores; the paper does not say which). Eleventh screen (docs/evolvability): reevaluate scores higher on each of three seeds."
     choices: [keep, reevaluate]
   crossover_probability:
     default: 0.3

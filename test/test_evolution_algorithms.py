@@ -11,9 +11,11 @@ from taskalloc_ros.evolution.algorithms import (EvoAclonalMulti, EvoAclonalSingl
 
 
 def config(condition="clonal", **evolution):
-    """The condition's config; selection pinned (fitness-proportional unless given)."""
+    """The condition's config; selection pinned (fitness-proportional unless given), and
+    NSGA-II's parents keep their scores (the ask/tell shapes below are those of `keep`;
+    test_model_readings covers `reevaluate`)."""
     evolution = {"condition": condition, "seed": 7, "selection": "fitness_proportional",
-                 "truncation": 60, "elites": 1, **evolution}
+                 "truncation": 60, "elites": 1, "multi_parent_scores": "keep", **evolution}
     return load_config(overrides={"evolution": evolution})
 
 

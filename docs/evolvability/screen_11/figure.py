@@ -1,0 +1,77 @@
+"""The eleventh screen's figure: NSGA-II's parents kept against re-evaluated, three seeds.
+
+    python docs/evolvability/screen_11/figure.py runs/evo docs/evolvability/screen_11/multi_parent_scores.png
+
+Left: the in-run best group's M_bar per generation (running median of 25 generations), for
+the runs as published (`keep`: docs/evolvability/trajectories.csv, every 5th generation, so
+a running median of 5 points) and with re-evaluated parents (`reevaluate`: each run's
+generations.csv). Right: each run's best-group test (held out, E = 80): `keep` from
+docs/evolvability/table1/runs.csv, `reevaluate` from the run folders' post-evaluation.
+"""
+
+import csv
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
+    best_M_bar_per_generation, running_median)
+
+DOCS = Path(__file__).resolve().parent.parent
+VARIANT = "rank_until_frozen_gain8_reevaluate"
+SEEDS = (1, 2, 3)
+
+
+def kept_series(seed: int) -> tuple[list[int], list[float]]:
+    with (DOCS / "trajectories.csv").open(encoding="utf-8") as handle:
+        rows = [r for r in csv.DictReader(handle) if r["variant"] == "rank_until_frozen_gain8"
+                and r["condition"] == "multi" and int(r["seed"]) == seed]
+    return ([int(r["generation"]) for r in rows],
+            running_median([float(r["best_M_bar"]) for r in rows], 5))
+
+
+def kept_tests() -> dict[int, float]:
+    with (DOCS / "table1" / "runs.csv").open(encoding="utf-8") as handle:
+        return {int(r["seed"]): float(r["best_M_bar"]) for r in csv.DictReader(handle)
+                if r["condition"] == "multi"}
+
+
+def main(root: Path, out: Path) -> None:
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(3, 1))
+    kept = kept_tests()
+    for seed in SEEDS:
+        colour = plt.get_cmap("tab10")(seed - 1)
+        generations, values = kept_series(seed)
+        left.plot(generations, values, color=colour, ls="--", lw=1,
+                  label=f"keep, seed {seed}")
+        run = root / VARIANT / "multi" / f"seed_{seed}"
+        values = running_median(best_M_bar_per_generation(run), 25)
+        left.plot(range(len(values)), values, color=colour, lw=1.2,
+                  label=f"reevaluate, seed {seed}")
+        test = json.loads((run / "postevaluation" / "summary.json").read_text())["best_group"]
+        right.plot([0], [kept[seed]], "o", color=colour, mfc="none")
+        right.plot([1], [test["M_bar"]], "o", color=colour)
+        right.plot([0, 1], [kept[seed], test["M_bar"]], color=colour, lw=0.8)
+    for ax in (left, right):
+        ax.axhline(3.0, color="grey", lw=0.8, ls=":")
+    left.set_xlabel("generation")
+    left.set_ylabel("in-run best group's M_bar (running median)")
+    left.set_title("evo-aclonal-multi, the paper's coding: in-run scores")
+    left.legend(fontsize=7, ncol=2)
+    right.set_xticks([0, 1], ["keep", "reevaluate"])
+    right.set_xlim(-0.4, 1.4)
+    right.set_ylabel("best-group test, held out (E = 80)")
+    right.set_title("held out")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        raise SystemExit("usage: figure.py RUNS_ROOT OUT.png")
+    main(Path(sys.argv[1]), Path(sys.argv[2]))
