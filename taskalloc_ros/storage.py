@@ -77,6 +77,11 @@ def csv_bytes(header: Iterable[str], rows: Iterable[Iterable]) -> bytes:
     return buffer.getvalue().encode("utf-8")
 
 
+def records_csv_bytes(records: list[dict]) -> bytes:
+    """Return CSV bytes of records that share their keys: the first record's keys as header."""
+    return csv_bytes(list(records[0]), [list(r.values()) for r in records])
+
+
 def read_csv(path: Path) -> list[dict[str, str]]:
     """Return a CSV file's rows as {column: text}."""
     with open(path, newline="", encoding="utf-8") as handle:

@@ -47,12 +47,13 @@ def record_early() -> None:
 
 _cleanup = threading.Event()
 _watching = False
-_grace_s = [None]  # watch() sets it (graph.stop_grace_s)
+_grace_s = None  # watch() sets it (graph.stop_grace_s)
 
 
 def set_grace(grace_s: float) -> None:
     """Set how long the watch waits (graph.stop_grace_s of the node's own config)."""
-    _grace_s[0] = float(grace_s)
+    global _grace_s
+    _grace_s = float(grace_s)
 
 
 def cleanup_started() -> None:
@@ -80,7 +81,7 @@ def watch(grace_s: float, *, from_signal: bool) -> None:
         _stop.set()
         if not from_signal:
             _cleanup.wait()
-        grace = _grace_s[0]
+        grace = _grace_s
         time.sleep(grace)
         sys.stderr.write(f"[{os.getpid()}] still running {grace:g} s after the stop signal"
                          f"{'' if from_signal else ' and the start of its clean-up'} "

@@ -30,7 +30,8 @@ from taskalloc_ros.postevaluation import paper
 from taskalloc_ros.postevaluation.pipeline import (FOLDER, PostevaluationError, read_summary,
                                                    study_run_folders)
 from taskalloc_ros.postevaluation.selection import M_OPTIMUM, percent_of_optimum
-from taskalloc_ros.storage import csv_bytes, json_bytes, read_csv, write_atomic
+from taskalloc_ros.storage import (csv_bytes, json_bytes, read_csv, records_csv_bytes,
+                                   write_atomic)
 
 FIGURES = ("fig3_best_groups.png", "fig4_homogeneous.png", "fig5_trajectories.png",
            "fig6_replacement.png", "fig7_scalability.png")
@@ -564,11 +565,10 @@ def write_report(study_dir: str | Path, out: str | Path | None = None, *,
     say = log or (lambda message: None)
 
     t1 = table1(study)
-    write_atomic(out / "table1.csv", csv_bytes(list(t1[0]), [list(r.values()) for r in t1]))
+    write_atomic(out / "table1.csv", records_csv_bytes(t1))
     write_atomic(out / "table1.md", table1_markdown(t1).encode("utf-8"))
     tests = wilcoxon(study)
-    write_atomic(out / "wilcoxon.csv",
-                 csv_bytes(list(tests[0]), [list(r.values()) for r in tests]))
+    write_atomic(out / "wilcoxon.csv", records_csv_bytes(tests))
     write_atomic(out / "runs.csv", csv_bytes(RUN_COLUMNS, runs_rows(study)))
 
     figure3(study, out / FIGURES[0])

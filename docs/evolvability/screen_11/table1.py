@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from taskalloc_ros.postevaluation import report
-from taskalloc_ros.storage import csv_bytes, write_atomic
+from taskalloc_ros.storage import records_csv_bytes, write_atomic
 
 HERE = Path(__file__).resolve().parent
 KEPT_RUNS = HERE.parent / "table1" / "runs.csv"
@@ -40,8 +40,8 @@ def main(study_dir: Path, out: Path) -> None:
     study.runs = kept_runs(("clonal", "single")) + multi
     table, tests = report.table1(study), report.wilcoxon(study)
     out.mkdir(parents=True, exist_ok=True)
-    write_atomic(out / "table1.csv", csv_bytes(list(table[0]), [list(r.values()) for r in table]))
-    write_atomic(out / "wilcoxon.csv", csv_bytes(list(tests[0]), [list(r.values()) for r in tests]))
+    write_atomic(out / "table1.csv", records_csv_bytes(table))
+    write_atomic(out / "wilcoxon.csv", records_csv_bytes(tests))
     per_run = "\n".join(f"| {r.condition} | {r.seed} | {r.best_M_bar:.4f} |"
                         for r in study.runs)
     text = (report.table1_markdown(table) + "\n\n" + report.wilcoxon_markdown(tests) +
