@@ -245,6 +245,14 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
       sensors: {ir_peak: 2.0}
     conditions: [single, clonal, multi]
+  rank_until_frozen_gain8_reevaluate_ir_peak2:
+    description: "the defaults (NSGA-II's parents re-evaluated, eleventh screen) + the IR response twice as strong (sensors.ir_peak 2, open point 3). Twelfth screen: taken to 2500 generations, where the sixth screen had stopped it at 600. With a neighbour at a 2 cm gap reading 0.72 instead of 0.36, a sensor gain near 3.5 with beta_I near -2 still registers it, and there the floor neuron reads 0.44 on light grey against 0.82 on dark grey (0.88 against 0.998 at the gain near 8 that the weak IR needs)"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0}
+    conditions: [single, multi]
   rank_until_frozen_gain8_start_outer:
     description: "the new defaults + robots start at 50-90 % of the nest radius in their sectors instead of 20-80 % (trial.start_radius_fraction; the paper: 'randomly placed within an area corresponding to a sector of the nest'), so that fewer start within reach of a nest-mate. The sixth screen: 2.92 of a chance-foraging clone group's 3.17 collisions per trial happen in the nest in Phase 1"
     config:

@@ -1,0 +1,96 @@
+"""The twelfth screen's figure: the IR response twice as strong against the defaults, same seeds.
+
+    python docs/evolvability/screen_12/figure.py runs/evo docs/evolvability/screen_12/ir_peak2.png
+
+Left: the in-run best group's M_bar per generation (running median of 25 generations) of
+`rank_until_frozen_gain8_reevaluate_ir_peak2` (each run's generations.csv) and of the
+defaults on the same seed: evo-aclonal-single from docs/evolvability/trajectories.csv (every
+5th generation, so a running median of 5 points), evo-aclonal-multi from the eleventh
+screen's `rank_until_frozen_gain8_reevaluate` run folders. Right: each run's best-group test
+(held out, E = 80): the defaults' from table1/runs.csv (single) and screen_11/runs.csv
+(multi), the new runs' from their folders' post-evaluation.
+"""
+
+import csv
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
+    best_M_bar_per_generation, running_median)
+
+DOCS = Path(__file__).resolve().parent.parent
+VARIANT = "rank_until_frozen_gain8_reevaluate_ir_peak2"
+DEFAULTS_MULTI = "rank_until_frozen_gain8_reevaluate"
+COLOURS = {"single": "tab:blue", "multi": "tab:orange"}
+
+
+def rows_of(path: Path) -> list[dict]:
+    with path.open(encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def defaults_series(root: Path, condition: str, seed: int) -> tuple[list[int], list[float]]:
+    """The defaults' in-run series of one seed (generations, running median)."""
+    if condition == "multi":
+        values = running_median(best_M_bar_per_generation(
+            root / DEFAULTS_MULTI / "multi" / f"seed_{seed}"), 25)
+        return list(range(len(values))), list(values)
+    rows = [r for r in rows_of(DOCS / "trajectories.csv") if r["variant"] ==
+            "rank_until_frozen_gain8" and r["condition"] == "single" and int(r["seed"]) == seed]
+    return ([int(r["generation"]) for r in rows],
+            list(running_median([float(r["best_M_bar"]) for r in rows], 5)))
+
+
+def defaults_test(condition: str, seed: int) -> float:
+    """The defaults' best-group test of one seed (held out)."""
+    if condition == "multi":
+        return next(float(r["best_group_M_bar"]) for r in rows_of(DOCS / "screen_11" / "runs.csv")
+                    if r["variant"] == DEFAULTS_MULTI and int(r["seed"]) == seed)
+    return next(float(r["best_M_bar"]) for r in rows_of(DOCS / "table1" / "runs.csv")
+                if r["condition"] == "single" and int(r["seed"]) == seed)
+
+
+def main(root: Path, out: Path) -> None:
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(3, 1))
+    runs = sorted((root / VARIANT).glob("*/seed_*/postevaluation/summary.json"))
+    for summary in runs:
+        run = summary.parent.parent
+        condition, seed = run.parent.name, int(run.name.split("_")[1])
+        colour = COLOURS[condition]
+        generations, values = defaults_series(root, condition, seed)
+        left.plot(generations, values, color=colour, ls="--", lw=1,
+                  label=f"{condition} seed {seed}, defaults")
+        values = running_median(best_M_bar_per_generation(run), 25)
+        left.plot(range(len(values)), values, color=colour, lw=1.2,
+                  label=f"{condition} seed {seed}, ir_peak 2")
+        test = json.loads(summary.read_text())["best_group"]["M_bar"]
+        before = defaults_test(condition, seed)
+        x = 0 if condition == "single" else 2
+        right.plot([x], [before], "o", color=colour, mfc="none")
+        right.plot([x + 1], [test], "o", color=colour)
+        right.plot([x, x + 1], [before, test], color=colour, lw=0.8)
+    for ax in (left, right):
+        ax.axhline(3.0, color="grey", lw=0.8, ls=":")
+        ax.axhline(5.0, color="grey", lw=0.8, ls="--")
+    left.set_xlabel("generation")
+    left.set_ylabel("in-run best group's M_bar (running median)")
+    left.set_title("the paper's coding: in-run scores, IR response x1 (dashed) and x2")
+    left.legend(fontsize=7, ncol=2)
+    right.set_xticks([0, 1, 2, 3], ["single\nx1", "single\nx2", "multi\nx1", "multi\nx2"])
+    right.set_xlim(-0.4, 3.4)
+    right.set_ylabel("best-group test, held out (E = 80)")
+    right.set_title("held out")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        raise SystemExit("usage: figure.py RUNS_ROOT OUT.png")
+    main(Path(sys.argv[1]), Path(sys.argv[2]))
