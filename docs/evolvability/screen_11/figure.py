@@ -23,6 +23,8 @@ from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
     best_M_bar_per_generation, running_median)
 
 DOCS = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(DOCS))
+from panels import label_panels, script_main  # noqa: E402
 VARIANT = "rank_until_frozen_gain8_reevaluate"
 SEEDS = (1, 2, 3)
 
@@ -57,21 +59,9 @@ def main(root: Path, out: Path) -> None:
         right.plot([0], [kept[seed]], "o", color=colour, mfc="none")
         right.plot([1], [test["M_bar"]], "o", color=colour)
         right.plot([0, 1], [kept[seed], test["M_bar"]], color=colour, lw=0.8)
-    for ax in (left, right):
-        ax.axhline(3.0, color="grey", lw=0.8, ls=":")
-    left.set_xlabel("generation")
-    left.set_ylabel("in-run best group's M_bar (running median)")
-    left.set_title("evo-aclonal-multi, the paper's coding: in-run scores")
-    left.legend(fontsize=7, ncol=2)
-    right.set_xticks([0, 1], ["keep", "reevaluate"])
-    right.set_xlim(-0.4, 1.4)
-    right.set_ylabel("best-group test, held out (E = 80)")
-    right.set_title("held out")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    label_panels(fig, left, right, "evo-aclonal-multi, the paper's coding: in-run scores",
+                 ["keep", "reevaluate"], out)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        raise SystemExit("usage: figure.py RUNS_ROOT OUT.png")
-    main(Path(sys.argv[1]), Path(sys.argv[2]))
+    script_main(main, "figure.py")

@@ -25,6 +25,9 @@ from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
     best_M_bar_per_generation, running_median)
 
 DOCS = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(DOCS))
+from panels import label_panels, script_main  # noqa: E402
+
 VARIANT = "rank_until_frozen_gain8_reevaluate_ir_peak2"
 DEFAULTS_MULTI = "rank_until_frozen_gain8_reevaluate"
 COLOURS = {"single": "tab:blue", "multi": "tab:orange"}
@@ -75,22 +78,10 @@ def main(root: Path, out: Path) -> None:
         right.plot([x], [before], "o", color=colour, mfc="none")
         right.plot([x + 1], [test], "o", color=colour)
         right.plot([x, x + 1], [before, test], color=colour, lw=0.8)
-    for ax in (left, right):
-        ax.axhline(3.0, color="grey", lw=0.8, ls=":")
-        ax.axhline(5.0, color="grey", lw=0.8, ls="--")
-    left.set_xlabel("generation")
-    left.set_ylabel("in-run best group's M_bar (running median)")
-    left.set_title("the paper's coding: in-run scores, IR response x1 (dashed) and x2")
-    left.legend(fontsize=7, ncol=2)
-    right.set_xticks([0, 1, 2, 3], ["single\nx1", "single\nx2", "multi\nx1", "multi\nx2"])
-    right.set_xlim(-0.4, 3.4)
-    right.set_ylabel("best-group test, held out (E = 80)")
-    right.set_title("held out")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    label_panels(fig, left, right,
+                 "the paper's coding: in-run scores, IR response x1 (dashed) and x2",
+                 ["single\nx1", "single\nx2", "multi\nx1", "multi\nx2"], out, levels=(3.0, 5.0))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        raise SystemExit("usage: figure.py RUNS_ROOT OUT.png")
-    main(Path(sys.argv[1]), Path(sys.argv[2]))
+    script_main(main, "figure.py")

@@ -1,0 +1,32 @@
+"""The two panels of a screen's figure: in-run series on the left, held-out tests on the right.
+
+Used by screen_11/figure.py and screen_12/figure.py.
+"""
+
+import sys
+from pathlib import Path
+
+
+def label_panels(fig, left, right, title: str, ticks: list[str], out: Path,
+                 levels=(3.0,)) -> None:
+    """Draw the reference levels, label both panels and save the figure."""
+    for ax in (left, right):
+        for i, level in enumerate(levels):
+            ax.axhline(level, color="grey", lw=0.8, ls=":" if i == 0 else "--")
+    left.set_xlabel("generation")
+    left.set_ylabel("in-run best group's M_bar (running median)")
+    left.set_title(title)
+    left.legend(fontsize=7, ncol=2)
+    right.set_xticks(list(range(len(ticks))), ticks)
+    right.set_xlim(-0.4, len(ticks) - 0.6)
+    right.set_ylabel("best-group test, held out (E = 80)")
+    right.set_title("held out")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def script_main(main, usage: str) -> None:
+    """Run main(RUNS_ROOT, OUT.png) from the command line."""
+    if len(sys.argv) != 3:
+        raise SystemExit(f"usage: {usage} RUNS_ROOT OUT.png")
+    main(Path(sys.argv[1]), Path(sys.argv[2]))
