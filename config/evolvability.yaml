@@ -246,7 +246,7 @@ variants:
       sensors: {ir_peak: 2.0}
     conditions: [single, clonal, multi]
   rank_until_frozen_gain8_reevaluate_ir_peak2:
-    description: "the defaults (NSGA-II's parents re-evaluated, eleventh screen) + the IR response twice as strong (sensors.ir_peak 2, open point 3). Twelfth screen: taken to 2500 generations, where the sixth screen had stopped it at 600. With a neighbour at a 2 cm gap reading 0.72 instead of 0.36, a sensor gain near 3.5 with beta_I near -2 still registers it, and there the floor neuron reads 0.44 on light grey against 0.82 on dark grey (0.88 against 0.998 at the gain near 8 that the weak IR needs)"
+    description: "the defaults (NSGA-II's parents re-evaluated, eleventh screen) + the IR response twice as strong (sensors.ir_peak 2, open point 3). Twelfth screen: taken to 2500 generations, where the sixth screen had stopped it at 600. The hypothesis: with a neighbour at a 2 cm gap reading 0.72 instead of 0.36, a robot could see it at a lower gain or sensor bias, where the floor neuron tells the greys apart. Measured: the foragers kept g 6.7-8 and beta_I -1.8 to -2.7 (floor neuron 0.71-0.90 on light grey against 0.99 on dark); best-group tests multi 4.44 / 4.22 (seeds 1, 2), single 4.09 (seed 1)"
     config:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}

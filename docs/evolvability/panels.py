@@ -6,6 +6,20 @@ Used by screen_11/figure.py and screen_12/figure.py.
 import sys
 from pathlib import Path
 
+from taskalloc_ros.postevaluation.evolvability import running_median
+from taskalloc_ros.storage import read_csv
+
+DOCS = Path(__file__).resolve().parent
+
+
+def trajectory_series(variant: str, condition: str, seed: int) -> tuple[list[int], list[float]]:
+    """A committed run's in-run series from trajectories.csv (every 5th generation), as
+    (generations, running median of 5 points: 25 generations)."""
+    rows = [r for r in read_csv(DOCS / "trajectories.csv") if r["variant"] == variant
+            and r["condition"] == condition and int(r["seed"]) == seed]
+    return ([int(r["generation"]) for r in rows],
+            list(running_median([float(r["best_M_bar"]) for r in rows], 5)))
+
 
 def label_panels(fig, left, right, title: str, ticks: list[str], out: Path,
                  levels=(3.0,)) -> None:

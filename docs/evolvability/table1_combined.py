@@ -11,21 +11,18 @@ are not kept). Writes table1.csv, wilcoxon.csv and table1.md (both tables and th
 OUT_DIR, with the report's own functions.
 """
 
-import csv
 import sys
 from pathlib import Path
 
 from taskalloc_ros.postevaluation import report
-from taskalloc_ros.storage import records_csv_bytes, write_atomic
+from taskalloc_ros.storage import read_csv, records_csv_bytes, write_atomic
 
 KEPT_RUNS = Path(__file__).resolve().parent / "table1" / "runs.csv"
 
 
 def kept_runs(taken: set[tuple[str, int]]) -> list[report.RunResult]:
     """The committed runs whose (condition, seed) no study gives, as the report's RunResult."""
-    with KEPT_RUNS.open(encoding="utf-8") as handle:
-        rows = [r for r in csv.DictReader(handle)
-                if (r["condition"], int(r["seed"])) not in taken]
+    rows = [r for r in read_csv(KEPT_RUNS) if (r["condition"], int(r["seed"])) not in taken]
     return [report.RunResult(r["condition"], int(r["seed"]), KEPT_RUNS.parent,
                              {"best_group": {"M_bar": float(r["best_M_bar"])}},
                              float(r["evolution_s"]), float(r["postevaluation_s"]))

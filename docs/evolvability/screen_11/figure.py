@@ -9,7 +9,6 @@ generations.csv). Right: each run's best-group test (held out, E = 80): `keep` f
 docs/evolvability/table1/runs.csv, `reevaluate` from the run folders' post-evaluation.
 """
 
-import csv
 import json
 import sys
 from pathlib import Path
@@ -24,23 +23,17 @@ from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
 
 DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
-from panels import label_panels, script_main  # noqa: E402
+from panels import label_panels, script_main, trajectory_series  # noqa: E402
+
+from taskalloc_ros.storage import read_csv  # noqa: E402
+
 VARIANT = "rank_until_frozen_gain8_reevaluate"
 SEEDS = (1, 2, 3)
 
 
-def kept_series(seed: int) -> tuple[list[int], list[float]]:
-    with (DOCS / "trajectories.csv").open(encoding="utf-8") as handle:
-        rows = [r for r in csv.DictReader(handle) if r["variant"] == "rank_until_frozen_gain8"
-                and r["condition"] == "multi" and int(r["seed"]) == seed]
-    return ([int(r["generation"]) for r in rows],
-            running_median([float(r["best_M_bar"]) for r in rows], 5))
-
-
 def kept_tests() -> dict[int, float]:
-    with (DOCS / "table1" / "runs.csv").open(encoding="utf-8") as handle:
-        return {int(r["seed"]): float(r["best_M_bar"]) for r in csv.DictReader(handle)
-                if r["condition"] == "multi"}
+    return {int(r["seed"]): float(r["best_M_bar"]) for r in read_csv(DOCS / "table1" / "runs.csv")
+            if r["condition"] == "multi"}
 
 
 def main(root: Path, out: Path) -> None:
@@ -48,7 +41,7 @@ def main(root: Path, out: Path) -> None:
     kept = kept_tests()
     for seed in SEEDS:
         colour = plt.get_cmap("tab10")(seed - 1)
-        generations, values = kept_series(seed)
+        generations, values = trajectory_series("rank_until_frozen_gain8", "multi", seed)
         left.plot(generations, values, color=colour, ls="--", lw=1,
                   label=f"keep, seed {seed}")
         run = root / VARIANT / "multi" / f"seed_{seed}"

@@ -11,7 +11,6 @@ screen's `rank_until_frozen_gain8_reevaluate` run folders. Right: each run's bes
 (multi), the new runs' from their folders' post-evaluation.
 """
 
-import csv
 import json
 import sys
 from pathlib import Path
@@ -26,16 +25,13 @@ from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
 
 DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
-from panels import label_panels, script_main  # noqa: E402
+from panels import label_panels, script_main, trajectory_series  # noqa: E402
+
+from taskalloc_ros.storage import read_csv  # noqa: E402
 
 VARIANT = "rank_until_frozen_gain8_reevaluate_ir_peak2"
 DEFAULTS_MULTI = "rank_until_frozen_gain8_reevaluate"
 COLOURS = {"single": "tab:blue", "multi": "tab:orange"}
-
-
-def rows_of(path: Path) -> list[dict]:
-    with path.open(encoding="utf-8") as handle:
-        return list(csv.DictReader(handle))
 
 
 def defaults_series(root: Path, condition: str, seed: int) -> tuple[list[int], list[float]]:
@@ -44,18 +40,15 @@ def defaults_series(root: Path, condition: str, seed: int) -> tuple[list[int], l
         values = running_median(best_M_bar_per_generation(
             root / DEFAULTS_MULTI / "multi" / f"seed_{seed}"), 25)
         return list(range(len(values))), list(values)
-    rows = [r for r in rows_of(DOCS / "trajectories.csv") if r["variant"] ==
-            "rank_until_frozen_gain8" and r["condition"] == "single" and int(r["seed"]) == seed]
-    return ([int(r["generation"]) for r in rows],
-            list(running_median([float(r["best_M_bar"]) for r in rows], 5)))
+    return trajectory_series("rank_until_frozen_gain8", "single", seed)
 
 
 def defaults_test(condition: str, seed: int) -> float:
     """The defaults' best-group test of one seed (held out)."""
     if condition == "multi":
-        return next(float(r["best_group_M_bar"]) for r in rows_of(DOCS / "screen_11" / "runs.csv")
+        return next(float(r["best_group_M_bar"]) for r in read_csv(DOCS / "screen_11" / "runs.csv")
                     if r["variant"] == DEFAULTS_MULTI and int(r["seed"]) == seed)
-    return next(float(r["best_M_bar"]) for r in rows_of(DOCS / "table1" / "runs.csv")
+    return next(float(r["best_M_bar"]) for r in read_csv(DOCS / "table1" / "runs.csv")
                 if r["condition"] == "single" and int(r["seed"]) == seed)
 
 
