@@ -327,3 +327,17 @@ variants:
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0], tau_exponent_range: [-1.0, 2.0]}
     conditions: [single]
+  rank_until_frozen_gain8_weights8:
+    description: "the new defaults + connection weights in [-8, 8], biases (beta_I among them) kept in [-4, 4] (open point 2). Thirteenth screen. The hypothesis: in the paper's coding a right-way reader must go on dark grey and on white and stay on light grey, or commit once it has left; with weights of at most 4 no neuron and no pair of neurons can be bistable, so nothing can latch the nest's floor, and rank_until_frozen_gain8_wide8 widened the biases too, which moves where the floor neuron saturates. This widens the weights alone"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0]}
+    conditions: [single, multi]
+  rank_until_frozen_gain8_tau100:
+    description: "the new defaults + time constants up to 100 s (tau = 10^(-1 + 3 gene), the longest 5x the default's 20 s; open point 2), weights and biases as the defaults. Thirteenth screen. The hypothesis: at beta_I near -2 the floor neuron's step from dark grey to white is 7.5 times its step from dark to light grey, so a leaky memory of the dark nest floor falls to the light-grey level within 0.07 tau of leaving (1.4 s at 20 s; 7 s at 100 s, enough to cross the 25-45 cm to the foraging site), while it must still settle on the nest's grey in the 12 s of Phase 1 and what a robot waits of Phase 2: longer time constants give that trade-off room"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0], tau_exponent_range: [-1.0, 2.0]}
+    conditions: [single, multi]

@@ -1,15 +1,17 @@
 """The two panels of a screen's figure: in-run series on the left, held-out tests on the right.
 
-Used by screen_11/figure.py and screen_12/figure.py.
+Used by screen_11/figure.py, screen_12/figure.py and screen_13/figure.py.
 """
 
 import sys
 from pathlib import Path
 
-from taskalloc_ros.postevaluation.evolvability import running_median
+from taskalloc_ros.postevaluation.evolvability import best_M_bar_per_generation, running_median
 from taskalloc_ros.storage import read_csv
 
 DOCS = Path(__file__).resolve().parent
+DEFAULTS = "rank_until_frozen_gain8"
+DEFAULTS_MULTI = "rank_until_frozen_gain8_reevaluate"   # the defaults' multi runs (eleventh screen)
 
 
 def trajectory_series(variant: str, condition: str, seed: int) -> tuple[list[int], list[float]]:
@@ -19,6 +21,27 @@ def trajectory_series(variant: str, condition: str, seed: int) -> tuple[list[int
             and r["condition"] == condition and int(r["seed"]) == seed]
     return ([int(r["generation"]) for r in rows],
             list(running_median([float(r["best_M_bar"]) for r in rows], 5)))
+
+
+def defaults_series(root: Path, condition: str, seed: int) -> tuple[list[int], list[float]]:
+    """The defaults' in-run series of one seed (generations, running median of 25 generations):
+    evo-aclonal-multi from the eleventh screen's run folders under root, evo-aclonal-single
+    from trajectories.csv."""
+    if condition == "multi":
+        values = running_median(best_M_bar_per_generation(
+            root / DEFAULTS_MULTI / "multi" / f"seed_{seed}"), 25)
+        return list(range(len(values))), list(values)
+    return trajectory_series(DEFAULTS, "single", seed)
+
+
+def defaults_test(condition: str, seed: int) -> float:
+    """The defaults' best-group test of one seed (held out, E = 80): screen_11/runs.csv
+    (multi) or table1/runs.csv (single)."""
+    if condition == "multi":
+        return next(float(r["best_group_M_bar"]) for r in read_csv(DOCS / "screen_11" / "runs.csv")
+                    if r["variant"] == DEFAULTS_MULTI and int(r["seed"]) == seed)
+    return next(float(r["best_M_bar"]) for r in read_csv(DOCS / "table1" / "runs.csv")
+                if r["condition"] == "single" and int(r["seed"]) == seed)
 
 
 def label_panels(fig, left, right, title: str, ticks: list[str], out: Path,

@@ -25,31 +25,10 @@ from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
 
 DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
-from panels import label_panels, script_main, trajectory_series  # noqa: E402
-
-from taskalloc_ros.storage import read_csv  # noqa: E402
+from panels import defaults_series, defaults_test, label_panels, script_main  # noqa: E402
 
 VARIANT = "rank_until_frozen_gain8_reevaluate_ir_peak2"
-DEFAULTS_MULTI = "rank_until_frozen_gain8_reevaluate"
 COLOURS = {"single": "tab:blue", "multi": "tab:orange"}
-
-
-def defaults_series(root: Path, condition: str, seed: int) -> tuple[list[int], list[float]]:
-    """The defaults' in-run series of one seed (generations, running median)."""
-    if condition == "multi":
-        values = running_median(best_M_bar_per_generation(
-            root / DEFAULTS_MULTI / "multi" / f"seed_{seed}"), 25)
-        return list(range(len(values))), list(values)
-    return trajectory_series("rank_until_frozen_gain8", "single", seed)
-
-
-def defaults_test(condition: str, seed: int) -> float:
-    """The defaults' best-group test of one seed (held out)."""
-    if condition == "multi":
-        return next(float(r["best_group_M_bar"]) for r in read_csv(DOCS / "screen_11" / "runs.csv")
-                    if r["variant"] == DEFAULTS_MULTI and int(r["seed"]) == seed)
-    return next(float(r["best_M_bar"]) for r in read_csv(DOCS / "table1" / "runs.csv")
-                if r["condition"] == "single" and int(r["seed"]) == seed)
 
 
 def main(root: Path, out: Path) -> None:

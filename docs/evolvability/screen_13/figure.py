@@ -1,0 +1,72 @@
+"""The thirteenth screen's figure: room for memory (weights in [-8, 8]; tau up to 100 s) against the defaults.
+
+    python docs/evolvability/screen_13/figure.py runs/evo docs/evolvability/screen_13/memory.png
+
+Left: the in-run best group's M_bar per generation (running median of 25 generations) of
+each post-evaluated run of `rank_until_frozen_gain8_weights8` and `rank_until_frozen_gain8_tau100`
+(each run's generations.csv) and of the defaults on the same seed and condition (dashed;
+panels.defaults_series). Right: each run's best-group test (held out, E = 80), the defaults'
+first in each condition (panels.defaults_test).
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
+    best_M_bar_per_generation, running_median)
+
+DOCS = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(DOCS))
+from panels import defaults_series, defaults_test, label_panels, script_main  # noqa: E402
+
+VARIANTS = {"rank_until_frozen_gain8_weights8": ("weights 8", "tab:green"),
+            "rank_until_frozen_gain8_tau100": ("tau 100 s", "tab:red")}
+CONDITIONS = ("single", "multi")
+
+
+def finished_runs(root: Path) -> list[tuple[str, str, int, Path]]:
+    """(variant, condition, seed, run folder) of every post-evaluated run of the screen."""
+    return [(variant, summary.parent.parent.parent.name,
+             int(summary.parent.parent.name.split("_")[1]), summary.parent.parent)
+            for variant in VARIANTS
+            for summary in sorted((root / variant).glob("*/seed_*/postevaluation/summary.json"))]
+
+
+def main(root: Path, out: Path) -> None:
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(3, 1))
+    runs = finished_runs(root)
+    ticks = []
+    for condition in CONDITIONS:
+        for seed in sorted({s for _, c, s, _ in runs if c == condition}):
+            generations, values = defaults_series(root, condition, seed)
+            left.plot(generations, values, color="black", lw=1,
+                      ls="--" if condition == "single" else ":",
+                      label=f"{condition} seed {seed}, defaults")
+            before, x0 = defaults_test(condition, seed), len(ticks)
+            right.plot([x0], [before], "o", color="black", mfc="none")
+            ticks.append(f"{condition}\ndefaults")
+            for variant, c, s, run in runs:
+                if (c, s) != (condition, seed):
+                    continue
+                name, colour = VARIANTS[variant]
+                values = running_median(best_M_bar_per_generation(run), 25)
+                left.plot(range(len(values)), values, color=colour, lw=1.1,
+                          ls="-" if condition == "single" else "-.",
+                          label=f"{condition} seed {seed}, {name}")
+                test = json.loads((run / "postevaluation" / "summary.json").read_text())
+                right.plot([len(ticks)], [test["best_group"]["M_bar"]], "o", color=colour)
+                right.plot([x0, len(ticks)], [before, test["best_group"]["M_bar"]],
+                           color=colour, lw=0.8)
+                ticks.append(f"{condition}\n{name}")
+    label_panels(fig, left, right, "the paper's coding: in-run scores, defaults (black) and room for memory",
+                 ticks, out, levels=(3.0, 5.0))
+
+
+if __name__ == "__main__":
+    script_main(main, "figure.py")
