@@ -25,9 +25,10 @@ DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
 from panels import defaults_series, defaults_test, label_panels, script_main  # noqa: E402
 
-VARIANTS = {"rank_until_frozen_gain8_weights8": ("weights 8", "tab:green"),
-            "rank_until_frozen_gain8_tau100": ("tau 100 s", "tab:red")}
+VARIANTS = {"rank_until_frozen_gain8_weights8": ("w 8", "tab:green"),
+            "rank_until_frozen_gain8_tau100": ("tau 100", "tab:red")}
 CONDITIONS = ("single", "multi")
+LEGEND = {"w 8": "weights in [-8, 8]", "tau 100": "tau up to 100 s"}
 
 
 def finished_runs(root: Path) -> list[tuple[str, str, int, Path]]:
@@ -39,7 +40,7 @@ def finished_runs(root: Path) -> list[tuple[str, str, int, Path]]:
 
 
 def main(root: Path, out: Path) -> None:
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(3, 1))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.2), width_ratios=(3, 1.4))
     runs = finished_runs(root)
     ticks = []
     for condition in CONDITIONS:
@@ -50,7 +51,7 @@ def main(root: Path, out: Path) -> None:
                       label=f"{condition} seed {seed}, defaults")
             before, x0 = defaults_test(condition, seed), len(ticks)
             right.plot([x0], [before], "o", color="black", mfc="none")
-            ticks.append(f"{condition}\ndefaults")
+            ticks.append(f"{condition}\ndefault")
             for variant, c, s, run in runs:
                 if (c, s) != (condition, seed):
                     continue
@@ -58,7 +59,7 @@ def main(root: Path, out: Path) -> None:
                 values = running_median(best_M_bar_per_generation(run), 25)
                 left.plot(range(len(values)), values, color=colour, lw=1.1,
                           ls="-" if condition == "single" else "-.",
-                          label=f"{condition} seed {seed}, {name}")
+                          label=f"{condition} seed {seed}, {LEGEND[name]}")
                 test = json.loads((run / "postevaluation" / "summary.json").read_text())
                 right.plot([len(ticks)], [test["best_group"]["M_bar"]], "o", color=colour)
                 right.plot([x0, len(ticks)], [before, test["best_group"]["M_bar"]],
