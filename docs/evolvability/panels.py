@@ -3,6 +3,7 @@
 Used by screen_11/figure.py, screen_12/figure.py and screen_13/figure.py.
 """
 
+import json
 import sys
 from pathlib import Path
 
@@ -23,14 +24,23 @@ def trajectory_series(variant: str, condition: str, seed: int) -> tuple[list[int
             list(running_median([float(r["best_M_bar"]) for r in rows], 5)))
 
 
+def run_series(run: Path) -> tuple[list[int], list[float]]:
+    """A run folder's in-run series (generations.csv): (generations, running median of 25)."""
+    values = running_median(best_M_bar_per_generation(run), 25)
+    return list(range(len(values))), list(values)
+
+
+def run_test(run: Path) -> float:
+    """A run folder's best-group test (its post-evaluation's summary.json, held out)."""
+    return json.loads((run / "postevaluation" / "summary.json").read_text())["best_group"]["M_bar"]
+
+
 def defaults_series(root: Path, condition: str, seed: int) -> tuple[list[int], list[float]]:
     """The defaults' in-run series of one seed (generations, running median of 25 generations):
     evo-aclonal-multi from the eleventh screen's run folders under root, evo-aclonal-single
     from trajectories.csv."""
     if condition == "multi":
-        values = running_median(best_M_bar_per_generation(
-            root / DEFAULTS_MULTI / "multi" / f"seed_{seed}"), 25)
-        return list(range(len(values))), list(values)
+        return run_series(root / DEFAULTS_MULTI / "multi" / f"seed_{seed}")
     return trajectory_series(DEFAULTS, "single", seed)
 
 

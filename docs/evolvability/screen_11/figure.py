@@ -9,7 +9,6 @@ generations.csv). Right: each run's best-group test (held out, E = 80): `keep` f
 docs/evolvability/table1/runs.csv, `reevaluate` from the run folders' post-evaluation.
 """
 
-import json
 import sys
 from pathlib import Path
 
@@ -18,12 +17,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
-    best_M_bar_per_generation, running_median)
-
 DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
-from panels import label_panels, script_main, trajectory_series  # noqa: E402
+from panels import label_panels, run_series, run_test, script_main, trajectory_series  # noqa: E402
 
 from taskalloc_ros.storage import read_csv  # noqa: E402
 
@@ -45,13 +41,11 @@ def main(root: Path, out: Path) -> None:
         left.plot(generations, values, color=colour, ls="--", lw=1,
                   label=f"keep, seed {seed}")
         run = root / VARIANT / "multi" / f"seed_{seed}"
-        values = running_median(best_M_bar_per_generation(run), 25)
-        left.plot(range(len(values)), values, color=colour, lw=1.2,
-                  label=f"reevaluate, seed {seed}")
-        test = json.loads((run / "postevaluation" / "summary.json").read_text())["best_group"]
+        left.plot(*run_series(run), color=colour, lw=1.2, label=f"reevaluate, seed {seed}")
+        test = run_test(run)
         right.plot([0], [kept[seed]], "o", color=colour, mfc="none")
-        right.plot([1], [test["M_bar"]], "o", color=colour)
-        right.plot([0, 1], [kept[seed], test["M_bar"]], color=colour, lw=0.8)
+        right.plot([1], [test], "o", color=colour)
+        right.plot([0, 1], [kept[seed], test], color=colour, lw=0.8)
     label_panels(fig, left, right, "evo-aclonal-multi, the paper's coding: in-run scores",
                  ["keep", "reevaluate"], out)
 

@@ -11,7 +11,6 @@ screen's `rank_until_frozen_gain8_reevaluate` run folders. Right: each run's bes
 (multi), the new runs' from their folders' post-evaluation.
 """
 
-import json
 import sys
 from pathlib import Path
 
@@ -20,12 +19,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
-    best_M_bar_per_generation, running_median)
-
 DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
-from panels import defaults_series, defaults_test, label_panels, script_main  # noqa: E402
+from panels import (defaults_series, defaults_test, label_panels, run_series,  # noqa: E402
+                    run_test, script_main)
 
 VARIANT = "rank_until_frozen_gain8_reevaluate_ir_peak2"
 COLOURS = {"single": "tab:blue", "multi": "tab:orange"}
@@ -41,10 +38,9 @@ def main(root: Path, out: Path) -> None:
         generations, values = defaults_series(root, condition, seed)
         left.plot(generations, values, color=colour, ls="--", lw=1,
                   label=f"{condition} seed {seed}, defaults")
-        values = running_median(best_M_bar_per_generation(run), 25)
-        left.plot(range(len(values)), values, color=colour, lw=1.2,
+        left.plot(*run_series(run), color=colour, lw=1.2,
                   label=f"{condition} seed {seed}, ir_peak 2")
-        test = json.loads(summary.read_text())["best_group"]["M_bar"]
+        test = run_test(run)
         before = defaults_test(condition, seed)
         x = 0 if condition == "single" else 2
         right.plot([x], [before], "o", color=colour, mfc="none")

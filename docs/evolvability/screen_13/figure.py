@@ -9,7 +9,6 @@ panels.defaults_series). Right: each run's best-group test (held out, E = 80), t
 first in each condition (panels.defaults_test).
 """
 
-import json
 import sys
 from pathlib import Path
 
@@ -18,17 +17,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from taskalloc_ros.postevaluation.evolvability import (  # noqa: E402
-    best_M_bar_per_generation, running_median)
-
 DOCS = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(DOCS))
-from panels import defaults_series, defaults_test, label_panels, script_main  # noqa: E402
+from panels import (defaults_series, defaults_test, label_panels, run_series,  # noqa: E402
+                    run_test, script_main)
 
-VARIANTS = {"rank_until_frozen_gain8_weights8": ("w 8", "tab:green"),
-            "rank_until_frozen_gain8_tau100": ("tau 100", "tab:red")}
+VARIANTS = {  # variant: (tick label, legend, colour)
+    "rank_until_frozen_gain8_weights8": ("w 8", "weights in [-8, 8]", "tab:green"),
+    "rank_until_frozen_gain8_tau100": ("tau 100", "tau up to 100 s", "tab:red")}
 CONDITIONS = ("single", "multi")
-LEGEND = {"w 8": "weights in [-8, 8]", "tau 100": "tau up to 100 s"}
 
 
 def finished_runs(root: Path) -> list[tuple[str, str, int, Path]]:
@@ -55,16 +52,14 @@ def main(root: Path, out: Path) -> None:
             for variant, c, s, run in runs:
                 if (c, s) != (condition, seed):
                     continue
-                name, colour = VARIANTS[variant]
-                values = running_median(best_M_bar_per_generation(run), 25)
-                left.plot(range(len(values)), values, color=colour, lw=1.1,
+                tick, legend, colour = VARIANTS[variant]
+                left.plot(*run_series(run), color=colour, lw=1.1,
                           ls="-" if condition == "single" else "-.",
-                          label=f"{condition} seed {seed}, {LEGEND[name]}")
-                test = json.loads((run / "postevaluation" / "summary.json").read_text())
-                right.plot([len(ticks)], [test["best_group"]["M_bar"]], "o", color=colour)
-                right.plot([x0, len(ticks)], [before, test["best_group"]["M_bar"]],
-                           color=colour, lw=0.8)
-                ticks.append(f"{condition}\n{name}")
+                          label=f"{condition} seed {seed}, {legend}")
+                test = run_test(run)
+                right.plot([len(ticks)], [test], "o", color=colour)
+                right.plot([x0, len(ticks)], [before, test], color=colour, lw=0.8)
+                ticks.append(f"{condition}\n{tick}")
     label_panels(fig, left, right, "the paper's coding: in-run scores, defaults (black) and room for memory",
                  ticks, out, levels=(3.0, 5.0))
 

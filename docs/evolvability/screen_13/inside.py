@@ -15,21 +15,17 @@ import sys
 import numpy as np
 
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.ctrnn import decode_genotype
+from taskalloc_ros.core.ctrnn import BETA_I, GAIN, N_INTER, TAU, W_INTER, decode_genotype
+from taskalloc_ros.postevaluation.probe import floor_weights
 
-N_SENSOR, N_INTER, FLOOR = 11, 5, 4
-TAU, BETA_I, GAIN = slice(90, 95), 95, 102
 LEFT_AFTER_S = 4.0
 
 
-def weights(phys: np.ndarray) -> np.ndarray:
-    """The (16, 5) weights into the inter-neurons: rows 0-10 sensor neurons, 11-15 inter-neurons."""
-    return phys[0:80].reshape(N_SENSOR + N_INTER, N_INTER)
-
-
-def rows(phys: np.ndarray) -> list:
-    w, tau = weights(phys), phys[TAU]
-    return [(i, tau[i], w[N_SENSOR + i, i], w[FLOOR, i], math.exp(-LEFT_AFTER_S / tau[i]))
+def rows(phys: np.ndarray, w_floor: list[float]) -> list:
+    """(inter-neuron, tau, self-weight, floor weight, share held LEFT_AFTER_S after leaving)
+    of one robot's decoded network, given its weights from the floor's sensor neuron."""
+    tau, recurrent = phys[TAU], phys[W_INTER].reshape(N_INTER, N_INTER)  # [from, to]
+    return [(i, tau[i], recurrent[i, i], w_floor[i], math.exp(-LEFT_AFTER_S / tau[i]))
             for i in range(N_INTER)]
 
 
@@ -43,7 +39,7 @@ def main(group_path: str, config_path: str) -> None:
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for r, genes in enumerate(group):
         phys = decode_genotype(genes, cfg)
-        for i, tau, w_self, w_floor, held in rows(phys):
+        for i, tau, w_self, w_floor, held in rows(phys, floor_weights(genes, cfg)):
             head = f"{r} | {phys[GAIN]:.2f} | {phys[BETA_I]:+.2f}" if i == 0 else " | | "
             print(f"| {head} | {i} | {tau:.2f} | {w_self:+.2f} | {w_floor:+.2f} | {held:.2f} |")
 
