@@ -154,12 +154,12 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single]
   rank_until_frozen_gain8_red:
-    description: the new defaults + robots start facing the foraging (red) light (open point 8); a robot that has not turned in Phase 1 then sees the red light when it comes on if its start heading is within the camera's 15 degrees (about 2 of 5 robots), a cue that can make clones differ
+    description: "the new defaults + robots start facing the foraging (red) light (open point 8); a robot that has not turned in Phase 1 then sees the red light when it comes on if its start heading is within the camera's 15 degrees (about 2 of 5 robots), a cue that can make clones differ. Measured (fourteenth screen, seed 1, stopped for time): evo-aclonal-single leaves home at generation 917 and scores 3.82 at 1470, evo-aclonal-multi 4.08 at 1330, env-blind chance foragers in both"
     config:
-      evolution: {selection: rank_proportional}
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen, start_heading_towards: foraging_light}
       ctrnn: {gain_range: [1.0, 8.0]}
-    conditions: [single, clonal]
+    conditions: [single, clonal, multi]
   rank_until_frozen_gain8_ir_linear:
     description: the new defaults + IR falling linearly with the gap, (1 - d/5 cm) instead of (1 - d/5 cm)^2, so an IR neuron reads 0.6 instead of 0.36 at a 2 cm gap (open point 3); tests whether the forager's need to feel nest-mates is what holds beta_I high and saturates its floor neuron
     config:
@@ -340,4 +340,20 @@ variants:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], tau_exponent_range: [-1.0, 2.0]}
+    conditions: [single, multi]
+  rank_until_frozen_gain8_ir_peak2_noise10:
+    description: "the defaults + the IR response twice as strong (sensors.ir_peak 2, open point 3) and IR noise +/-0.10 instead of +/-0.05 (open point 4): strong but noisy IR, as a real e-puck's. Fourteenth screen. The hypothesis: evolved robots set their IR threshold (-beta_I / g) a few noise widths above the noise, not at a distance: with the defaults' noise it sits at readings 0.2-0.35 whatever the IR's strength (beta_I -1.8 to -2.7 at g 6.7-8, also with ir_peak 2), where one beta_I for all sensor neurons saturates the floor neuron on light grey; with twice the noise the threshold should move to about 0.5, beta_I towards -g/2, where the floor neuron reads light grey mid-range (0.5 at g 8, beta_I -4), as in the sixth screen's collision-free runs, the only unseeded runs whose robots read the floor the right way. Measured (evo-aclonal-multi seed 1, 2500 generations): best-group test 5.14 (5.10 on 1920 held-out trials it was not picked on), the first run of the paper's coding above 5.0; three robots read the floor the right way (about 70 % of Env A trials, 20 % of Env B) with thresholds 0.42"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0, ir_noise: 0.10}
+    conditions: [single, multi]
+  rank_until_frozen_gain8_ir_peak2_noise15:
+    description: "as rank_until_frozen_gain8_ir_peak2_noise10 with IR noise +/-0.15 (open point 4): the same hypothesis, one dose further. Measured (evo-aclonal-multi seed 1, 2500 generations): best-group test 4.40, three chance foragers with thresholds 0.30, no floor reader"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0, ir_noise: 0.15}
     conditions: [single, multi]

@@ -1,6 +1,6 @@
 """What can robots that forage by chance score, without any coordination? A bound from eq. 4-6.
 
-    python docs/evolvability/chance_bound.py [--return-share 1.0] > chance_bound.csv
+    python docs/evolvability/chance_bound.py [--return-share 1.0] [--teams | --gradient] > chance_bound.csv
 
 Five robots each forage independently, with probability p_A in Env A and p_B in Env B, and
 patrol otherwise (no robot does neither, no collisions). The number of foragers is then
@@ -28,15 +28,36 @@ from taskalloc_ros.core.params import ENV_A, ENV_B, allocation_rule_code
 ROBOTS = 5
 
 
-def expected_m(p, environment, rule, return_share):
-    """Expected M_ev of one trial: foragers ~ Binomial(R, p)."""
+def expected_m(p, environment, rule, return_share, chancers=ROBOTS):
+    """Expected M_ev of one trial: `chancers` robots forage by chance, ~ Binomial(chancers, p),
+    the others patrol."""
     total = 0.0
-    for k in range(ROBOTS + 1):
-        chance = comb(ROBOTS, k) * p ** k * (1 - p) ** (ROBOTS - k)
+    for k in range(chancers + 1):
+        chance = comb(chancers, k) * p ** k * (1 - p) ** (chancers - k)
         u = allocation_score(k, ROBOTS - k, ROBOTS, environment, rule)
         nest3 = 1.0 - k * (1.0 - return_share) / ROBOTS
         total += chance * (2.0 * nest3 + u)
     return total
+
+
+def floor_gradient(rule, return_share, step=0.01):
+    """Print, for teams of k chance foragers (each foraging with probability p in both
+    environments) and 5 - k patrollers, the slope of M_bar when every chance forager reads the
+    floor a little, p_A = p + d and p_B = p - d, at d = 0 (> 0: the floor pays the right way,
+    more foraging on Env A's dark grey; < 0: the wrong way), and the best environment-blind p
+    of each team with its M_bar."""
+    def m_bar(k, p_a, p_b):
+        return 0.5 * (expected_m(p_a, ENV_A, rule, return_share, k)
+                      + expected_m(p_b, ENV_B, rule, return_share, k))
+
+    out = csv.writer(sys.stdout)
+    out.writerow(["chance_foragers", "p", "M_bar", "slope_right_way"])
+    for k in range(1, ROBOTS + 1):
+        for p in (0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9):
+            slope = (m_bar(k, p + step, p - step) - m_bar(k, p - step, p + step)) / (2 * step)
+            out.writerow([k, p, round(m_bar(k, p, p), 3), round(slope, 3)])
+        best = max((m_bar(k, q / 100, q / 100), q / 100) for q in range(101))
+        out.writerow([k, f"best {best[1]}", round(best[0], 3), ""])
 
 
 def main():
@@ -44,8 +65,13 @@ def main():
     parser.add_argument("--return-share", type=float, default=1.0)
     parser.add_argument("--teams", action="store_true",
                         help="also the teams of one or two foragers, k readers and patrollers")
+    parser.add_argument("--gradient", action="store_true",
+                        help="instead: which way the floor pays a team of k chance foragers")
     args = parser.parse_args()
     rule = allocation_rule_code(load_config()["trial"]["allocation_rule"])
+    if args.gradient:
+        floor_gradient(rule, args.return_share)
+        return
 
     def m_bar(p_a, p_b):
         return 0.5 * (expected_m(p_a, ENV_A, rule, args.return_share)
