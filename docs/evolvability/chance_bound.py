@@ -40,23 +40,28 @@ def expected_m(p, environment, rule, return_share, chancers=ROBOTS):
     return total
 
 
+def m_bar(p_a, p_b, rule, return_share, chancers=ROBOTS):
+    """Expected M_bar over equally many Env A and Env B trials (eq. 4)."""
+    return 0.5 * (expected_m(p_a, ENV_A, rule, return_share, chancers)
+                  + expected_m(p_b, ENV_B, rule, return_share, chancers))
+
+
 def floor_gradient(rule, return_share, step=0.01):
     """Print, for teams of k chance foragers (each foraging with probability p in both
     environments) and 5 - k patrollers, the slope of M_bar when every chance forager reads the
     floor a little, p_A = p + d and p_B = p - d, at d = 0 (> 0: the floor pays the right way,
     more foraging on Env A's dark grey; < 0: the wrong way), and the best environment-blind p
     of each team with its M_bar."""
-    def m_bar(k, p_a, p_b):
-        return 0.5 * (expected_m(p_a, ENV_A, rule, return_share, k)
-                      + expected_m(p_b, ENV_B, rule, return_share, k))
+    def team(k, p_a, p_b):
+        return m_bar(p_a, p_b, rule, return_share, k)
 
     out = csv.writer(sys.stdout)
     out.writerow(["chance_foragers", "p", "M_bar", "slope_right_way"])
     for k in range(1, ROBOTS + 1):
         for p in (0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9):
-            slope = (m_bar(k, p + step, p - step) - m_bar(k, p - step, p + step)) / (2 * step)
-            out.writerow([k, p, round(m_bar(k, p, p), 3), round(slope, 3)])
-        best = max((m_bar(k, q / 100, q / 100), q / 100) for q in range(101))
+            slope = (team(k, p + step, p - step) - team(k, p - step, p + step)) / (2 * step)
+            out.writerow([k, p, round(team(k, p, p), 3), round(slope, 3)])
+        best = max((team(k, q / 100, q / 100), q / 100) for q in range(101))
         out.writerow([k, f"best {best[1]}", round(best[0], 3), ""])
 
 
@@ -73,19 +78,18 @@ def main():
         floor_gradient(rule, args.return_share)
         return
 
-    def m_bar(p_a, p_b):
-        return 0.5 * (expected_m(p_a, ENV_A, rule, args.return_share)
-                      + expected_m(p_b, ENV_B, rule, args.return_share))
+    def all_five(p_a, p_b):   # every robot forages by chance
+        return m_bar(p_a, p_b, rule, args.return_share)
 
     grid = [i / 100 for i in range(101)]
-    blind = max((m_bar(p, p), p) for p in grid)
-    best = max((m_bar(a, b), a, b) for a in grid for b in grid)
+    blind = max((all_five(p, p), p) for p in grid)
+    best = max((all_five(a, b), a, b) for a in grid for b in grid)
     out = csv.writer(sys.stdout)
     out.writerow(["case", "p_A", "p_B", "M_bar"])
     out.writerow(["best environment-blind", blind[1], blind[1], round(blind[0], 3)])
     out.writerow(["best floor-reading", best[1], best[2], round(best[0], 3)])
     for d in (0.0, 0.05, 0.1, 0.15, 0.2, 0.25):
-        out.writerow([f"0.5 +/- {d}", 0.5 + d, 0.5 - d, round(m_bar(0.5 + d, 0.5 - d), 3)])
+        out.writerow([f"0.5 +/- {d}", 0.5 + d, 0.5 - d, round(all_five(0.5 + d, 0.5 - d), 3)])
     one_forager = 0.5 * sum(2.0 * (1.0 - (1.0 - args.return_share) / ROBOTS)
                             + allocation_score(1, ROBOTS - 1, ROBOTS, env, rule)
                             for env in (ENV_A, ENV_B))

@@ -14,11 +14,10 @@ import sys
 
 import numpy as np
 
-import taskalloc_ros  # noqa: F401  (registers the engines)
+from threshold import held_out
+
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import evaluate_groups
-from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
+from taskalloc_ros.postevaluation.evolvability import behaviour
 
 
 def main(run: str, per_type: int, draws: list[int]) -> None:
@@ -28,9 +27,7 @@ def main(run: str, per_type: int, draws: list[int]) -> None:
     out.writerow(["draw", "trials", "M_bar", "L_bar", "correct_A", "correct_B",
                   "robot_forages_A", "robot_forages_B"])
     for draw in draws:
-        ev = evaluate_groups(group[None], cfg, run_seed=int(cfg["evolution"]["seed"]),
-                             generation=draw, stream=STREAM_POSTEVALUATION,
-                             sequences=postevaluation_sequences(per_type), engine="batch")
+        ev = held_out(group[None], cfg, per_type, draw)
         b = behaviour(ev)
         out.writerow([draw, 6 * per_type, round(float(ev.M_bar[0]), 4),
                       round(float(ev.L_bar[0]), 4), round(b["correct_A"], 3),

@@ -14,6 +14,7 @@ with the group's M_bar and collisions per trial on those trials.
 
 import csv
 import sys
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -30,15 +31,28 @@ from taskalloc_ros.postevaluation.evolvability import (ExperimentRun, behaviour,
 EXPERIMENT = Path(__file__).resolve().parents[3] / "config" / "evolvability.yaml"
 
 
+@lru_cache(maxsize=1)
+def experiment():
+    """config/evolvability.yaml, parsed once for all sources."""
+    return load_experiment(EXPERIMENT)
+
+
+def held_out(groups, cfg, per_type: int = 40, draw: int = 0):
+    """Evaluate groups (G, R, 103) on the held-out stream: per_type ABA + per_type BAB
+    t-sequences of draw `draw` (0: the post-evaluation's own trials)."""
+    return evaluate_groups(groups, cfg, run_seed=int(cfg["evolution"]["seed"]), generation=draw,
+                           stream=STREAM_POSTEVALUATION,
+                           sequences=postevaluation_sequences(per_type), engine="batch")
+
+
 def group_and_config(source: str):
     """(label, group (R, 103), config) of one SOURCE."""
     where, _, which = source.rpartition(":")
     if where.endswith(".npy"):
         variant, condition, seed = which.split("/")
-        experiment = load_experiment(EXPERIMENT)
-        spec = next(v for v in experiment.variants if v.name == variant)
+        spec = next(v for v in experiment().variants if v.name == variant)
         run = ExperimentRun(spec, condition, int(seed), Path("runs"))
-        return Path(where).name, np.load(where), run_config(experiment, run, 1)
+        return Path(where).name, np.load(where), run_config(experiment(), run, 1)
     generation = int(which)
     best = load_results(where)["best_groups"]
     if best.shape[0] < generation:
@@ -52,9 +66,7 @@ def main() -> None:
                   "threshold", "floor_white", "floor_B", "floor_A", "forages_A", "forages_B"])
     for source in sys.argv[1:]:
         label, group, cfg = group_and_config(source)
-        ev = evaluate_groups(group[None], cfg, run_seed=int(cfg["evolution"]["seed"]),
-                             generation=0, stream=STREAM_POSTEVALUATION,
-                             sequences=postevaluation_sequences(40), engine="batch")
+        ev = held_out(group[None], cfg)
         b = behaviour(ev)
         for r, row in enumerate(floor_reading(group, cfg)):
             out.writerow([label, round(float(ev.M_bar[0]), 4), round(b["collisions_per_trial"], 2),

@@ -16,13 +16,11 @@ import sys
 
 import numpy as np
 
-from threshold import group_and_config
+from threshold import group_and_config, held_out
 
 from taskalloc_ros.core.ctrnn import BETA_I, GAIN, decode_genotype
-from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.logistic import sigmoid
-from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
+from taskalloc_ros.postevaluation.evolvability import behaviour
 
 THRESHOLDS = (0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55)
 
@@ -36,9 +34,7 @@ def main(source: str, robots: list[int]) -> None:
         for r in robots:
             gain = decode_genotype(group[r], cfg)[GAIN]
             groups[i, r, BETA_I] = np.clip((-t * gain - low) / (high - low), 0.0, 1.0)
-    ev = evaluate_groups(groups, cfg, run_seed=int(cfg["evolution"]["seed"]), generation=0,
-                         stream=STREAM_POSTEVALUATION, sequences=postevaluation_sequences(40),
-                         engine="batch")
+    ev = held_out(groups, cfg)
     out = csv.writer(sys.stdout)
     out.writerow(["group", "threshold", "M_bar", "correct_A", "correct_B", "robot", "beta_I",
                   "floor_B", "floor_A", "forages_A", "forages_B"])
