@@ -90,8 +90,8 @@ sensors:
     description: "[open point 3] How an IR reading falls with the gap d between bodies: (1 - d/ir_range)^2 (quadratic) or (1 - d/ir_range) (linear, stronger at mid range)."
     choices: [quadratic, linear]
   ir_peak:
-    default: 1.0
-    description: "[open point 3] Reading of a robot on a sensor's axis at contact, before the sum is clipped to 1: above 1 the response saturates close up and is stronger over the whole range (2.0: 1.0 up to a 1.5 cm gap on the axis, 0.72 at 2 cm; 1.0: 0.64 at 1 cm, 0.36 at 2 cm), as Evorobot's sampled e-puck/Khepera tables do."
+    default: 2.0
+    description: "[open point 3] Reading of a robot on a sensor's axis at contact, before the sum is clipped to 1: above 1 the response saturates close up and is stronger over the whole range (2.0: 1.0 up to a 1.5 cm gap on the axis, 0.72 at 2 cm; 1.0: 0.64 at 1 cm, 0.36 at 2 cm), as Evorobot's sampled e-puck/Khepera tables do. 2.0 with ir_noise 0.10 since the fifteenth screen (docs/evolvability): the only reading of the paper's floor coding whose runs evolved floor readers; 1.0 was the first reading."
     min: 0.1
   ir_aperture_deg:
     default: 60.0
@@ -102,8 +102,8 @@ sensors:
     default: ""
     description: "[open point 3] Evorobot-format IR sample table (robot obstacle); empty = use the parametric model."
   ir_noise:
-    default: 0.05
-    description: "[open point 4] Uniform noise in [-ir_noise, ir_noise] (fraction of full scale) added to each IR reading."
+    default: 0.10
+    description: "[open point 4] Uniform noise in [-ir_noise, ir_noise] (fraction of full scale) added to each IR reading. 0.10 with ir_peak 2 since the fifteenth screen (docs/evolvability); 0.05 was the first reading."
     min: 0.0
     max: 1.0
   camera_field_deg:

@@ -7,6 +7,8 @@
 # group post-evaluated on the held-out stream (E = 2 x sequences_per_type). `--generations`,
 # `--seeds`, `--variants`, `--conditions` narrow it from the command line; runs grow when
 # asked for more generations (the screen in docs/evolvability ran 300, the long runs 2500).
+# "The defaults" in a description are those of its screen's time: the variants made before the
+# fifteenth screen name sensors.ir_peak 1.0 and ir_noise 0.05, the defaults until then.
 base: [paper.yaml]
 conditions: [single, clonal, multi]
 seeds: [1, 2]
@@ -18,12 +20,14 @@ variants:
   published:
     description: the model as first built (fitness-proportional selection, frozen robots score nothing, gain in [1, 13])
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: fitness_proportional}
       trial: {frozen_robot_scores: nothing}
       ctrnn: {gain_range: [1.0, 13.0]}
   rank:
     description: linear-ranking (rank-proportional) selection among the best 60 (open point 11)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: nothing}
       ctrnn: {gain_range: [1.0, 13.0]}
@@ -31,18 +35,21 @@ variants:
   rank_until_frozen:
     description: rank + frozen robots keep what they earned before freezing (open point 12)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 13.0]}
   rank_until_frozen_gain8:
-    description: rank_until_frozen + sensor gain in [1, 8] instead of [1, 13]; with beta_I >= -4 the corner that evolution drives the sensor neurons to (highest gain, lowest bias) then still separates the floor's three readings (white 0.02, light grey 0.5, dark grey 0.98) (open point 2). These are the new defaults.
+    description: rank_until_frozen + sensor gain in [1, 8] instead of [1, 13]; with beta_I >= -4 the corner that evolution drives the sensor neurons to (highest gain, lowest bias) then still separates the floor's three readings (white 0.02, light grey 0.5, dark grey 0.98) (open point 2). These were the defaults from the second to the fourteenth screen (with NSGA-II's parents re-evaluated from the eleventh).
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
   rank_until_frozen_gain8_reevaluate:
     description: the new defaults + NSGA-II re-evaluates its parents every generation (open point 13)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -50,6 +57,7 @@ variants:
   rank_until_frozen_turn:
     description: rank_until_frozen + a blocked move still turns on the spot (open point 5)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       robot: {collision_rule: undo_translation}
@@ -58,6 +66,7 @@ variants:
   rank_until_frozen_red:
     description: rank_until_frozen + robots start facing the foraging (red) light (open point 8)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, start_heading_towards: foraging_light}
       ctrnn: {gain_range: [1.0, 13.0]}
@@ -67,12 +76,13 @@ variants:
     config:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
-      sensors: {ir_falloff: linear}
+      sensors: {ir_falloff: linear, ir_peak: 1.0, ir_noise: 0.05}
       ctrnn: {gain_range: [1.0, 13.0]}
     conditions: [single]
   rank_until_frozen_bias8:
     description: rank_until_frozen + biases (beta_I among them) in [-8, 8] instead of [-4, 4] (open point 2)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {bias_range: [-8.0, 8.0], gain_range: [1.0, 13.0]}
@@ -80,6 +90,7 @@ variants:
   rank_until_frozen_weights8:
     description: rank_until_frozen + connection weights in [-8, 8] instead of [-4, 4] (a neuron can then be bistable, w > 4) (open point 2)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {weight_range: [-8.0, 8.0], gain_range: [1.0, 13.0]}
@@ -87,6 +98,7 @@ variants:
   rank_until_frozen_gain8_wide8:
     description: the new defaults + connection weights and biases in [-8, 8] instead of [-4, 4]. With weights of at most 4 a neuron's slope (at most w/4) caps every layer's gain at 1, so a small floor contrast cannot be amplified into a choice of task and no neuron can be bistable; biases of 8 keep the wider sums in the sigmoid's sensitive range (open point 2)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
@@ -94,6 +106,7 @@ variants:
   rank_until_frozen_gain8_rest_free:
     description: the new defaults + a correct allocation needs the majority on the priority task and at least one robot on the other, the rest may do neither (open point 6)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, allocation_rule: majority_with_minority_rest_free}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -101,6 +114,7 @@ variants:
   rank_until_frozen_gain5:
     description: rank_until_frozen + sensor gain in [1, 5]; at the beta_I of about -2 that evolved foragers hold (the camera needs it) the floor neuron then still separates light grey (0.62) from dark grey (0.95) (open point 2)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 5.0]}
@@ -108,6 +122,7 @@ variants:
   rank_until_frozen_gain8_floor_b025:
     description: "diagnostic, not the paper: the new defaults with Env B's nest floor read as 0.25 instead of 0.5, so at the beta_I of about -2 that evolved robots hold the floor neuron separates the two greys (0.5 against 1.0); tests whether the floor's contrast at the sensor neuron is what keeps robots from reading the environment"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -116,6 +131,7 @@ variants:
   rank_until_frozen_gain8_turn:
     description: the new defaults + a blocked move still turns on the spot (collision_rule undo_translation, open point 5)
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       robot: {collision_rule: undo_translation}
@@ -126,12 +142,13 @@ variants:
     config:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
-      sensors: {ir_noise: 0.01}
+      sensors: {ir_noise: 0.01, ir_peak: 1.0}
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single, clonal]
   rank_until_frozen_gain8_e8:
     description: "diagnostic (not the paper's E = 4): the new defaults, each group evaluated on 8 t-sequences (24 trials) instead of 4, so the in-run M_bar's noise falls by 1/sqrt(2); does selection noise lose what evolution finds? Twice the evaluations per generation."
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -140,6 +157,7 @@ variants:
   rank_until_frozen_gain8_floor_b025_e8:
     description: "two diagnostics together, not the paper: Env B's nest floor read as 0.25 (a floor the sensor neuron can tell apart) and 8 t-sequences per evaluation (less selection noise); if evolution then keeps a floor reader and passes the fixed division of labour's ceiling (about 4.5), contrast and noise are what the faithful runs lack"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -149,6 +167,7 @@ variants:
   rank_until_frozen_gain8_elites5:
     description: "not the paper's single elite: the new defaults with the best 5 groups kept unchanged each generation (evolution.elites 5), so that a team found once survives a generation in which luck puts it below the top instead of being lost; everything else as published. Same evaluations per generation."
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, elites: 5}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -156,6 +175,7 @@ variants:
   rank_until_frozen_gain8_red:
     description: "the new defaults + robots start facing the foraging (red) light (open point 8); a robot that has not turned in Phase 1 then sees the red light when it comes on if its start heading is within the camera's 15 degrees (about 2 of 5 robots), a cue that can make clones differ. Measured (fourteenth screen, seed 1, stopped for time): evo-aclonal-single leaves home at generation 917 and scores 3.82 at 1470, evo-aclonal-multi 4.08 at 1330, env-blind chance foragers in both"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen, start_heading_towards: foraging_light}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -165,12 +185,13 @@ variants:
     config:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
-      sensors: {ir_falloff: linear}
+      sensors: {ir_falloff: linear, ir_peak: 1.0, ir_noise: 0.05}
       ctrnn: {gain_range: [1.0, 8.0]}
     conditions: [single, clonal]
   rank_until_frozen_gain8_all_by_floor:
     description: "diagnostic, not the paper's task: the new defaults scored by allocation_rule diagnostic_all_by_floor (every robot must forage in Env A and patrol in Env B), so that no robot needs its nest-mates to do otherwise; can evolution make a robot read the floor at all in this model (sensors, gene ranges, network), with the group task out of the way?"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, allocation_rule: diagnostic_all_by_floor}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -178,6 +199,7 @@ variants:
   rank_until_frozen_gain8_all_by_floor_b025:
     description: "two diagnostics together, not the paper: allocation_rule diagnostic_all_by_floor (every robot must forage in Env A and patrol in Env B) with Env B's nest floor read as 0.25, a floor the sensor neuron can tell apart; if clones then learn the floor where they do not at 0.5, the floor's contrast is what stops a robot from reading the environment"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, allocation_rule: diagnostic_all_by_floor}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -188,7 +210,7 @@ variants:
     config:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
-      sensors: {ir_falloff: linear}
+      sensors: {ir_falloff: linear, ir_peak: 1.0, ir_noise: 0.05}
       ctrnn: {gain_range: [1.0, 5.0]}
     conditions: [single, clonal]
   rank_until_frozen_gain5_ir_range8:
@@ -196,12 +218,13 @@ variants:
     config:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
-      sensors: {ir_range_cm: 8.0}
+      sensors: {ir_range_cm: 8.0, ir_peak: 1.0, ir_noise: 0.05}
       ctrnn: {gain_range: [1.0, 5.0]}
     conditions: [single, clonal]
   rank_until_frozen_gain5_wide8:
     description: "sensor gain in [1, 5] with connection weights and biases in [-8, 8] (open point 2): a bias near -0.75 g (-3.75 at g = 5), where the floor neuron tells the greys apart best (light grey 0.22 against dark grey 0.78 at g = 5), is in range for every gain, and weights of 8 let a network amplify a small contrast (a neuron's slope reaches 2) or hold a choice (bistable neurons)"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
@@ -209,6 +232,7 @@ variants:
   rank_until_frozen_gain8_floor_swapped:
     description: "diagnostic, not the paper: the new defaults with the two nest greys swapped (Env A light grey 0.5, Env B dark grey 1.0), so that the majority forages on the lighter floor. A robot that reads the paper's floors the right way without memory must answer the floor non-monotonically (go on white and dark, stay on light grey); the wrong way, or any reading under this swap, is monotone (a single threshold). Tests whether monotonicity is what keeps evolution from the right reading"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -217,6 +241,7 @@ variants:
   rank_until_frozen_gain8_reevaluate_floor_swapped:
     description: "diagnostic, not the paper: rank_until_frozen_gain8_floor_swapped with NSGA-II re-evaluating its parents every generation (evolution.multi_parent_scores reevaluate). Under the swapped greys evo-aclonal-single finds floor readers, but evo-aclonal-multi as published keeps lucky groups on its front (tenth screen: 8 distinct groups in the last 100 generations, in-run 4.47, held-out 3.11); tests whether re-evaluated parents let multi find them too"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -225,6 +250,7 @@ variants:
   rank_until_frozen_gain5_wide8_floor_swapped:
     description: "diagnostic, not the paper: rank_until_frozen_gain5_wide8 (whose robots read the paper's floors the wrong way) with the two nest greys swapped, as rank_until_frozen_gain8_floor_swapped"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
@@ -233,6 +259,7 @@ variants:
   rank_until_frozen_gain8_no_collision_cost:
     description: "diagnostic, not the paper: the new defaults with collisions free (P stays 1, no early end for collisions). The clone climb of the sixth screen found clone groups that forage by chance (each robot in about a third of trials) but bump into each other 2.5-3.5 times a trial (P about 0.8); tests whether the cost of contacts is what keeps evo-clonal home"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.0, max_collisions: 100000}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -243,7 +270,7 @@ variants:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
-      sensors: {ir_peak: 2.0}
+      sensors: {ir_peak: 2.0, ir_noise: 0.05}
     conditions: [single, clonal, multi]
   rank_until_frozen_gain8_reevaluate_ir_peak2:
     description: "the defaults (NSGA-II's parents re-evaluated, eleventh screen) + the IR response twice as strong (sensors.ir_peak 2, open point 3). Twelfth screen: taken to 2500 generations, where the sixth screen had stopped it at 600. The hypothesis: with a neighbour at a 2 cm gap reading 0.72 instead of 0.36, a robot could see it at a lower gain or sensor bias, where the floor neuron tells the greys apart. Measured: the foragers kept g 6.7-8 and beta_I -1.8 to -2.7 (floor neuron 0.71-0.90 on light grey against 0.99 on dark); best-group tests multi 4.44 / 4.22 (seeds 1, 2), single 4.09 (seed 1)"
@@ -251,11 +278,12 @@ variants:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
-      sensors: {ir_peak: 2.0}
+      sensors: {ir_peak: 2.0, ir_noise: 0.05}
     conditions: [single, multi]
   rank_until_frozen_gain8_start_outer:
     description: "the new defaults + robots start at 50-90 % of the nest radius in their sectors instead of 20-80 % (trial.start_radius_fraction; the paper: 'randomly placed within an area corresponding to a sector of the nest'), so that fewer start within reach of a nest-mate. The sixth screen: 2.92 of a chance-foraging clone group's 3.17 collisions per trial happen in the nest in Phase 1"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, start_radius_fraction: [0.5, 0.9]}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -263,6 +291,7 @@ variants:
   rank_until_frozen_gain8_no_collision_cost_e8:
     description: "diagnostic, not the paper: rank_until_frozen_gain8_no_collision_cost with 8 t-sequences (24 trials) per evaluation instead of 4. There the robots forage by chance and start to read the floor, but the generation's best in-run M_bar (5.01 at 1500) is mostly luck (held-out 3.41); tests whether selection noise is what stops the chance route"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.0, max_collisions: 100000}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -271,6 +300,7 @@ variants:
   rank_until_frozen_gain8_half_collision_cost:
     description: "diagnostic, not the paper: the new defaults with each collision costing half (P = 1 - 0.03 c, the trial still ends after 10). Between the defaults and rank_until_frozen_gain8_no_collision_cost, whose robots read the floor: how much of the contacts' cost keeps them from it"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, collision_penalty_per_collision: 0.03}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -278,6 +308,7 @@ variants:
   rank_until_frozen_gain8_per_group:
     description: "the new defaults + evo-aclonal-single and -multi breed each new group from two groups selected once for it (evolution.team_formation per_group; Section 6.2's 'this process is repeated to form the new groups' read per group), so a new team is a resample of one good team's members instead of five draws from five teams. The fifth screen: a team that reads the floor does not survive recomposition, and kept whole it reaches 5.2-5.35"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, team_formation: per_group}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -285,6 +316,7 @@ variants:
   rank_until_frozen_gain8_kept_teams:
     description: "diagnostic, not the paper: the new defaults with teams inherited whole in evo-aclonal-single and -multi (evolution.team_formation kept_teams: member r of a new group from member r of a chosen group, crossed with member r of a second). Seeded with a floor reader's team it kept the reader (fifth screen); tests whether, unseeded, team-level inheritance finds groups that allocate"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, team_formation: kept_teams}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -295,12 +327,13 @@ variants:
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       robot: {collision_rule: undo_translation}
-      sensors: {ir_peak: 2.0}
+      sensors: {ir_peak: 2.0, ir_noise: 0.05}
       ctrnn: {gain_range: [1.0, 5.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0]}
     conditions: [single, multi, clonal]
   rank_until_frozen_gain8_foragers_excused:
     description: "diagnostic, not the paper: the new defaults with a forager counted as in the nest for all of Phase 3 (trial.forager_phase3 diagnostic_excused). Evolved foragers wait at the red light until Phase 3 and are home for 45 % of it, a cost of 0.22 of M_ev each, so a second forager gains less in Env A (+0.4 of U) than it costs in both environments and evolution leaves the team in which one floor reader would make Env A right (seventh screen). Tests whether, with the way back free, evolution keeps two foragers and finds the reader"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, forager_phase3: diagnostic_excused}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -308,6 +341,7 @@ variants:
   rank_until_frozen_gain8_foragers_excused_kept_teams:
     description: "two diagnostics together, not the paper: a forager's way back free (trial.forager_phase3 diagnostic_excused) and teams inherited whole (evolution.team_formation kept_teams), the two obstacles the fifth to eighth screens found between the evolved one-forager team and a team that allocates (a second forager costs more than it adds; recomposition loses a reader's team). Tests whether with both out of the way evolution finds the floor reader"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, team_formation: kept_teams}
       trial: {frozen_robot_scores: until_frozen, forager_phase3: diagnostic_excused}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -315,6 +349,7 @@ variants:
   rank_until_frozen_gain8_foragers_excused_floor_swapped:
     description: "two diagnostics together, not the paper: a forager's way back free (trial.forager_phase3 diagnostic_excused) and the nest greys swapped (Env A light grey 0.5, Env B dark grey 1.0). With the way back free, evo-aclonal-single's robots read the floor, the wrong way (each forages more on light grey; eighth screen): a robot whose urge to leave falls as the floor reading rises (white outside, where a forager must keep going, reads lowest) forages more on light grey than on dark, whichever environment that is. Swapped, that reading is the right one; tests whether it then allocates"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen, forager_phase3: diagnostic_excused}
       ctrnn: {gain_range: [1.0, 8.0]}
@@ -323,6 +358,7 @@ variants:
   rank_until_frozen_gain8_wide8_tau100:
     description: "the new defaults + a network that can remember the nest's floor after leaving it: weights and biases in [-8, 8] (a neuron with a self-weight above 4 is bistable, a latch; with [-4, 4] none can be) and time constants up to 100 s (tau = 10^(-1 + 3 gene), the longest 5x the default's 20 s), both open point 2. With such memory the right reading can be monotone (forage when the remembered floor is dark), where without it a robot must go on white and dark grey and stay on light grey (eighth screen)"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0], bias_range: [-8.0, 8.0], tau_exponent_range: [-1.0, 2.0]}
@@ -330,6 +366,7 @@ variants:
   rank_until_frozen_gain8_weights8:
     description: "the new defaults + connection weights in [-8, 8], biases (beta_I among them) kept in [-4, 4] (open point 2). Thirteenth screen. The hypothesis: in the paper's coding a right-way reader must go on dark grey and on white and stay on light grey, or commit once it has left; with weights of at most 4 no neuron and no pair of neurons can be bistable, so nothing can latch the nest's floor, and rank_until_frozen_gain8_wide8 widened the biases too, which moves where the floor neuron saturates. This widens the weights alone. Measured (evo-aclonal-single seed 1, 2500 generations): best-group test 4.15 against the defaults' 4.45, chance foragers; every robot evolved a latch (self-weight 7.7-8) but beta_I rose to -0.85..-1.9, so the floor neuron reads 0.89-0.96 on light grey against 1.00 on dark: no floor reader"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], weight_range: [-8.0, 8.0]}
@@ -337,18 +374,19 @@ variants:
   rank_until_frozen_gain8_tau100:
     description: "the new defaults + time constants up to 100 s (tau = 10^(-1 + 3 gene), the longest 5x the default's 20 s; open point 2), weights and biases as the defaults. Thirteenth screen. The hypothesis: at beta_I near -2 the floor neuron's step from dark grey to white is 7.5 times its step from dark to light grey, so a leaky memory of the dark nest floor falls to the light-grey level within 0.07 tau of leaving (1.4 s at 20 s; 7 s at 100 s, enough to cross the 25-45 cm to the foraging site), while it must still settle on the nest's grey in the 12 s of Phase 1 and what a robot waits of Phase 2: longer time constants give that trade-off room. Measured (seed 1, 2500 generations): best-group tests evo-aclonal-single 4.22 against the defaults' 4.45, evo-aclonal-multi 4.00 against 3.89; the chance foragers' slow floor-fed neurons (tau 32-100 s) remember the nest, not its grey: no floor reader"
     config:
+      sensors: {ir_peak: 1.0, ir_noise: 0.05}
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0], tau_exponent_range: [-1.0, 2.0]}
     conditions: [single, multi]
   rank_until_frozen_gain8_ir_peak2_noise10:
-    description: "the defaults + the IR response twice as strong (sensors.ir_peak 2, open point 3) and IR noise +/-0.10 instead of +/-0.05 (open point 4): strong but noisy IR, as a real e-puck's. Fourteenth screen. The hypothesis: evolved robots set their IR threshold (-beta_I / g) a few noise widths above the noise, not at a distance: with the defaults' noise it sits at readings 0.2-0.35 whatever the IR's strength (beta_I -1.8 to -2.7 at g 6.7-8, also with ir_peak 2), where one beta_I for all sensor neurons saturates the floor neuron on light grey; with twice the noise the threshold should move to about 0.5, beta_I towards -g/2, where the floor neuron reads light grey mid-range (0.5 at g 8, beta_I -4), as in the sixth screen's collision-free runs, the only unseeded runs whose robots read the floor the right way. Measured (evo-aclonal-multi seed 1, 2500 generations): best-group test 5.14 (5.10 on 1920 held-out trials it was not picked on), the first run of the paper's coding above 5.0; three robots read the floor the right way (about 70 % of Env A trials, 20 % of Env B) with thresholds 0.42"
+    description: "the defaults since the fifteenth screen; before it, the defaults + the IR response twice as strong (sensors.ir_peak 2, open point 3) and IR noise +/-0.10 instead of +/-0.05 (open point 4): strong but noisy IR, as a real e-puck's. Fourteenth screen. The hypothesis: evolved robots set their IR threshold (-beta_I / g) a few noise widths above the noise, not at a distance: with the defaults' noise it sits at readings 0.2-0.35 whatever the IR's strength (beta_I -1.8 to -2.7 at g 6.7-8, also with ir_peak 2), where one beta_I for all sensor neurons saturates the floor neuron on light grey; with twice the noise the threshold should move to about 0.5, beta_I towards -g/2, where the floor neuron reads light grey mid-range (0.5 at g 8, beta_I -4), as in the sixth screen's collision-free runs, the only unseeded runs whose robots read the floor the right way. Measured (evo-aclonal-multi seed 1, 2500 generations): best-group test 5.14 (5.10 on 1920 held-out trials it was not picked on), the first run of the paper's coding above 5.0; three robots read the floor the right way (about 70 % of Env A trials, 20 % of Env B) with thresholds 0.42"
     config:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
-    conditions: [single, multi]
+    conditions: [single, clonal, multi]
   rank_until_frozen_gain8_ir_peak2_noise15:
     description: "as rank_until_frozen_gain8_ir_peak2_noise10 with IR noise +/-0.15 (open point 4): the same hypothesis, one dose further. Measured (evo-aclonal-multi seed 1, 2500 generations): best-group test 4.40, three chance foragers with thresholds 0.30, no floor reader"
     config:

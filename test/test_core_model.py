@@ -260,7 +260,10 @@ def ir_of(distance_between_centres, bearing_deg=17.0):
 def test_ir_readings_fall_with_distance_and_vanish_beyond_range():
     readings = [ir_of(7.0 + gap)[0] for gap in (0.0, 1.0, 2.5, 4.0, 4.99, 5.01, 8.0)]
     assert readings[0] == pytest.approx(1.0)
-    assert all(a > b for a, b in zip(readings[:5], readings[1:5]))
+    # never rising; strictly falling wherever it is below the clip at 1 (sensors.ir_peak > 1
+    # saturates the response close up)
+    assert all(a >= b and (a > b or a == 1.0) for a, b in zip(readings[:5], readings[1:5]))
+    assert readings[3] < 1.0
     assert readings[5] == 0.0 and readings[6] == 0.0
 
 

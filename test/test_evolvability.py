@@ -93,6 +93,15 @@ def test_experiment_runs_every_variant_and_reports_post_evaluated_finals(tmp_pat
     assert [(r["variant"], r["condition"], r["seed"]) for r in rows] == [
         ("nothing", "clonal", "3"), ("nothing", "single", "3"), ("until_frozen", "single", "3"),
         ("until_frozen", "single", "4")]
+    # ... and one narrowed to a condition keeps the variant's other conditions in its study
+    single = subprocess.run(
+        [sys.executable, "-m", "taskalloc_ros.cli", "evolvability",
+         str(experiment_file(tmp_path)), "--out", str(out), "--workers", "1",
+         "--variants", "nothing", "--conditions", "single", "--seeds", "4"],
+        capture_output=True, text=True, timeout=600)
+    assert single.returncode == 0, single.stderr
+    study = load_config(out / "nothing" / "study.yaml")["study"]
+    assert study["conditions"] == ["clonal", "single"] and study["seeds"] == [3, 4]
 
 
 @pytest.mark.parametrize("change, message", [

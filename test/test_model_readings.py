@@ -138,13 +138,14 @@ def test_start_heading_points_at_the_named_light_within_36_degrees(towards):
 
 def test_ir_falloff_quadratic_and_linear_at_half_range():
     for falloff, closeness in (("quadratic", 0.25), ("linear", 0.5)):
-        p = params(sensors={"ir_falloff": falloff, "ir_range_cm": 5.0, "ir_aperture_deg": 60.0})
+        p = params(sensors={"ir_falloff": falloff, "ir_range_cm": 5.0, "ir_aperture_deg": 60.0,
+                            "ir_peak": 1.0})
         assert ir_distance_factor(2.5, p) * (1.0 - 0.5) == pytest.approx(closeness)
         assert ir_distance_factor(5.0, p) == 0.0
 
 
 def test_ir_peak_scales_the_response_and_the_reading_saturates_at_one():
-    base = params(sensors={"ir_range_cm": 5.0, "ir_aperture_deg": 60.0})
+    base = params(sensors={"ir_range_cm": 5.0, "ir_aperture_deg": 60.0, "ir_peak": 1.0})
     strong = params(sensors={"ir_range_cm": 5.0, "ir_aperture_deg": 60.0, "ir_peak": 2.0})
     for gap in (0.0, 1.0, 2.0, 4.0):
         assert ir_distance_factor(gap, strong) == pytest.approx(2.0 * ir_distance_factor(gap, base))

@@ -1,13 +1,14 @@
 """Table 1 from post-evaluated study folders beside the committed runs of `table1/runs.csv`.
 
-    python docs/evolvability/table1_combined.py OUT_DIR STUDY_DIR [STUDY_DIR ...]
+    python docs/evolvability/table1_combined.py [--alone] OUT_DIR STUDY_DIR [STUDY_DIR ...]
 
 e.g. (eleventh screen) `table1_combined.py docs/evolvability/screen_11
 runs/evo/rank_until_frozen_gain8_reevaluate`. Each study folder holds runs post-evaluated with
 the paper's best-group test (`taskalloc postevaluate RUN --config
 config/postevaluation_light.yaml`). A run of a study replaces the committed run of the same
 condition and seed; the committed runs of every other (condition, seed) stay (their run folders
-are not kept). Writes table1.csv, wilcoxon.csv and table1.md (both tables and the runs) into
+are not kept); with --alone only the studies' runs count (a Table 1 of other defaults than the
+committed runs'). Writes table1.csv, wilcoxon.csv and table1.md (both tables and the runs) into
 OUT_DIR, with the report's own functions.
 """
 
@@ -29,13 +30,13 @@ def kept_runs(taken: set[tuple[str, int]]) -> list[report.RunResult]:
             for r in rows]
 
 
-def main(out: Path, study_dirs: list[Path]) -> None:
+def main(out: Path, study_dirs: list[Path], alone: bool = False) -> None:
     studies = [report.load_study(d) for d in study_dirs]
     new = [run for study in studies for run in study.runs]
     if not new:
         raise SystemExit(f"{', '.join(map(str, study_dirs))}: no post-evaluated run")
     study = studies[0]
-    study.runs = kept_runs({(r.condition, r.seed) for r in new}) + new
+    study.runs = new if alone else kept_runs({(r.condition, r.seed) for r in new}) + new
     table, tests = report.table1(study), report.wilcoxon(study)
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "table1.csv", records_csv_bytes(table))
@@ -50,6 +51,9 @@ def main(out: Path, study_dirs: list[Path]) -> None:
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 3:
-        raise SystemExit("usage: table1_combined.py OUT_DIR STUDY_DIR [STUDY_DIR ...]")
-    main(Path(sys.argv[1]), [Path(d) for d in sys.argv[2:]])
+    args = sys.argv[1:]
+    alone = args[:1] == ["--alone"]
+    args = args[1:] if alone else args
+    if len(args) < 2:
+        raise SystemExit("usage: table1_combined.py [--alone] OUT_DIR STUDY_DIR [STUDY_DIR ...]")
+    main(Path(args[0]), [Path(d) for d in args[1:]], alone)

@@ -12,7 +12,7 @@ robots: 5
 source_run: /work/main/runs/evo/rank_until_frozen_gain8/multi/seed_1
 genotype_file: evo-aclonal-multi_seed1_gen2400.npy
 genotype_sha256: 18bac0f652b75bbc892b52f8ee8af715875e065f6498384fd2dad4c639f216c1
-config_hash: 399a65bd38930550c258cf870d923772d98da54f8f5f629f13946f2e4fab41a0
+config_hash: 700a86a65a30c809f040ea3a89d8a44752c17412fcc818eadd3ecf79a00f3fdd
 postevaluation:
   stream: 1
   run_seed: 1
@@ -45,6 +45,7 @@ config:
     ir_angles_deg: [17.0, 50.0, 90.0, 150.0, 210.0, 270.0, 310.0, 343.0]
     ir_range_cm: 5.0
     ir_falloff: quadratic
+    ir_peak: 1.0   # named when the default became 2.0 (fifteenth screen); the run predates the key, i.e. 1.0
     ir_aperture_deg: 60.0
     ir_table_file: ''
     ir_noise: 0.05

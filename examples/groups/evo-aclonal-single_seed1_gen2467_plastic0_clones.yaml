@@ -12,7 +12,7 @@ robots: 5
 source_run: /work/main/runs/evo/rank_until_frozen_gain8/single/seed_1
 genotype_file: evo-aclonal-single_seed1_gen2467_plastic0_clones.npy
 genotype_sha256: e781ab9b01ada34b57c8f02c00dc325716829853e6d51f4dfe64de591a985ea9
-config_hash: 40b9cc4972f7c8562f7bb5fc9e7aa53b1d13c75b5f91f169286e5b3fd0eba077
+config_hash: 185e57c2b0f40e00bb81462ad4a7cad913ba1d93c985c04104c8640a842e005e
 postevaluation:
   stream: 1
   run_seed: 1
@@ -45,6 +45,7 @@ config:
     ir_angles_deg: [17.0, 50.0, 90.0, 150.0, 210.0, 270.0, 310.0, 343.0]
     ir_range_cm: 5.0
     ir_falloff: quadratic
+    ir_peak: 1.0   # named when the default became 2.0 (fifteenth screen); the run predates the key, i.e. 1.0
     ir_aperture_deg: 60.0
     ir_table_file: ''
     ir_noise: 0.05

@@ -362,16 +362,16 @@ def write_variant_study(experiment: Experiment, variant: Variant, out: Path) -> 
     """Write OUT/<variant>/study.yaml naming its finished runs, so that `taskalloc postevaluate`
     and `taskalloc report` take the variant's folder as a study (Table 1, Figures 3-7).
 
-    Every finished run on disk counts, not only those of this invocation's `--seeds`, so that
-    narrowed invocations add up to one study."""
+    Every finished run on disk counts, not only those of this invocation's `--seeds` and
+    `--conditions`, so that narrowed invocations add up to one study."""
     from taskalloc_ros.evolution.run import SUMMARY
     from taskalloc_ros.evolution.study import STUDY_CONFIG
 
     folder = out / variant.name
-    done = [(c, s) for c in variant.conditions for s in finished_seeds(folder / c, SUMMARY)]
+    done = [(c, s) for c in CONDITIONS for s in finished_seeds(folder / c, SUMMARY)]
     if not done:
         return
-    conditions = [c for c in variant.conditions if any(c == d for d, _ in done)]
+    conditions = [c for c in CONDITIONS if any(c == d for d, _ in done)]
     seeds = sorted({s for _, s in done})
     cfg = load_config(*experiment.base, overrides=variant.overlay).with_overrides(
         {"evolution": {"generations": experiment.generations},
