@@ -246,24 +246,25 @@ def test_trial_ends_early_after_more_than_10_collisions():
 
 # --- Sensors ----------------------------------------------------------------------------------------
 
-def ir_of(distance_between_centres, bearing_deg=17.0):
+def ir_of(distance_between_centres, bearing_deg=17.0, model=MODEL):
     """IR readings of robot 0 (facing +x) with robot 1 at the given distance and bearing."""
     b = math.radians(bearing_deg)
     poses = np.array([[0.0, 0.0, 0.0], [distance_between_centres * math.cos(b),
                                         distance_between_centres * math.sin(b), 0.0]])
     out = np.zeros((2, 18))
     read_sensors(poses, np.array([[1.0, 0.0], [1.0, 0.0]]), ENV_A, 1, 25.0, 105.0, 0.0,
-                 np.zeros((1, 2, 8)), 0, P, MODEL.ir_axes, MODEL.ir_table, MODEL.ir_table_meta, out)
+                 np.zeros((1, 2, 8)), 0, model.params, model.ir_axes, model.ir_table,
+                 model.ir_table_meta, out)
     return out[0, :8]
 
 
 def test_ir_readings_fall_with_distance_and_vanish_beyond_range():
-    readings = [ir_of(7.0 + gap)[0] for gap in (0.0, 1.0, 2.5, 4.0, 4.99, 5.01, 8.0)]
+    # the response's shape at ir_peak 1, where contact reads exactly 1 (above 1 it saturates
+    # close up: test_model_readings)
+    unit = Model.from_config(CFG.with_overrides({"sensors": {"ir_peak": 1.0}}))
+    readings = [ir_of(7.0 + gap, model=unit)[0] for gap in (0.0, 1.0, 2.5, 4.0, 4.99, 5.01, 8.0)]
     assert readings[0] == pytest.approx(1.0)
-    # never rising; strictly falling wherever it is below the clip at 1 (sensors.ir_peak > 1
-    # saturates the response close up)
-    assert all(a >= b and (a > b or a == 1.0) for a, b in zip(readings[:5], readings[1:5]))
-    assert readings[3] < 1.0
+    assert all(a > b for a, b in zip(readings[:5], readings[1:5]))
     assert readings[5] == 0.0 and readings[6] == 0.0
 
 

@@ -12,6 +12,7 @@ committed runs'). Writes table1.csv, wilcoxon.csv and table1.md (both tables and
 OUT_DIR, with the report's own functions.
 """
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -51,9 +52,10 @@ def main(out: Path, study_dirs: list[Path], alone: bool = False) -> None:
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    alone = args[:1] == ["--alone"]
-    args = args[1:] if alone else args
-    if len(args) < 2:
-        raise SystemExit("usage: table1_combined.py [--alone] OUT_DIR STUDY_DIR [STUDY_DIR ...]")
-    main(Path(args[0]), [Path(d) for d in args[1:]], alone)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", type=Path, metavar="OUT_DIR")
+    parser.add_argument("studies", type=Path, nargs="+", metavar="STUDY_DIR")
+    parser.add_argument("--alone", action="store_true",
+                        help="only the studies' runs, without the committed runs")
+    args = parser.parse_args()
+    main(args.out, args.studies, args.alone)
