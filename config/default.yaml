@@ -280,6 +280,10 @@ evolution:
     default: recomposed
     description: "[open point] evo-aclonal-single and evo-aclonal-multi (Sections 6.2, 6.3): how a new group's genotypes are bred from the selected old groups (roulette wheel among the best 60 in single, binary tournaments in multi). recomposed = as written, each new genotype from groups selected for it alone (a random member of one, crossed with probability 0.3 with a random member of another); per_group = two groups selected once per new group ('this process is repeated to form the new groups', Section 6.2), each of its genotypes from a random member of the first (crossed with a random member of the second); kept_teams = a diagnostic, not the paper: member r of the new group from member r of the first group (crossed with member r of the second), so teams are inherited whole."
     choices: [recomposed, per_group, kept_teams]
+  single_fitness:
+    default: M_bar_plus_L_bar
+    description: "evo-aclonal-single's fitness: F_bar = M_bar + L_bar (eq. 7, the paper's), or M_bar alone (a diagnostic, not the paper: selection without the plasticity index, as evo-clonal's; sixteenth screen, docs/evolvability)."
+    choices: [M_bar_plus_L_bar, M_bar]
   multi_parent_scores:
     default: reevaluate
     description: "[open point 13] evo-aclonal-multi: parents are re-evaluated with the offspring every generation on the same trial seeds (reevaluate: twice the evaluations; a group scored high by one lucky evaluation does not stay on the front) or keep the scores they were told (keep, Deb et al.'s NSGA-II for noise-free scores; the paper does not say which). Eleventh screen (docs/evolvability): reevaluate scores higher on each of three seeds."

@@ -155,6 +155,22 @@ def test_single_fitness_is_M_bar_plus_L_bar_and_the_elite_group_survives():
     assert np.array_equal(algorithm.ask()[0], groups[42])
 
 
+def test_single_fitness_M_bar_alone_ignores_the_plasticity_index():
+    """evolution.single_fitness M_bar (a diagnostic): the same scores as above, but the group
+    with the higher M_bar is the elite and ranks first, whatever its L_bar."""
+    algorithm = make_algorithm(config("single", single_fitness="M_bar", elites=2))
+    groups = algorithm.ask()
+    M = np.full(100, 3.0)
+    L = np.zeros(100)
+    M[17], L[42] = 4.0, 2.0
+    told = algorithm.tell(M, L)
+    assert told.best == 17 and told.archive[0] == 17
+    assert np.allclose(told.F_bar, M + L), "F_bar is still reported as eq. 7's"
+    kept = algorithm.ask()[:2]
+    assert np.array_equal(kept[0], groups[17])
+    assert not any(np.array_equal(k, groups[42]) for k in kept), "L_bar does not count"
+
+
 def test_single_genotypes_come_from_members_of_roulette_chosen_groups():
     algorithm = make_algorithm(config("single", selection="fitness_proportional", **FROZEN))
     groups = algorithm.ask()

@@ -108,6 +108,17 @@ def test_ship_writes_the_final_group_with_provenance_and_held_out_scores(small_r
     assert "already exists" in capsys.readouterr().err and yaml_path.read_bytes() == before
 
 
+def test_source_run_is_relative_inside_the_working_directory_else_absolute(tmp_path,
+                                                                          monkeypatch):
+    run = tmp_path / "runs" / "evo" / "v" / "single" / "seed_1"
+    run.mkdir(parents=True)
+    monkeypatch.chdir(tmp_path)
+    assert sh.run_label(run) == "runs/evo/v/single/seed_1"
+    assert sh.run_label(Path("runs/evo/v/single/seed_1")) == "runs/evo/v/single/seed_1"
+    monkeypatch.chdir(run)
+    assert sh.run_label(tmp_path / "runs") == str((tmp_path / "runs").resolve())
+
+
 def test_ship_plastic_clones_the_agent_whose_clonal_group_scores_highest(small_run, tmp_path):
     path = sh.ship_group(small_run, kind="generation", generation=1, plastic=True,
                          out_dir=tmp_path)

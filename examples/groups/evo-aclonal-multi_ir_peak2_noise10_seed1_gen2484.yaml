@@ -11,7 +11,7 @@ generation: 2484
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8_ir_peak2_noise10/multi/seed_1
+source_run: runs/evo/rank_until_frozen_gain8_ir_peak2_noise10/multi/seed_1
 genotype_file: evo-aclonal-multi_ir_peak2_noise10_seed1_gen2484.npy
 genotype_sha256: 34cc37aeda81b83b2a5e3a7ff949ef0605ff788f3b0ec98a70e90bc28c7d4311
 config_hash: 3624b1200ff0f06ea353dc288a16ccebba6dcc39a4d653620edcc00d0210802e

@@ -12,7 +12,7 @@ generation: 2436
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8_ir_peak2_noise10/multi/seed_3
+source_run: runs/evo/rank_until_frozen_gain8_ir_peak2_noise10/multi/seed_3
 genotype_file: evo-aclonal-multi_ir_peak2_noise10_seed3_gen2436.npy
 genotype_sha256: 84f6f599eff31bef6f68caa033bb71468d28e5fe456458bdd295380370b0a66c
 config_hash: 3018e2a53bae38e7c19fed9b536cf6966dd8c444ef7d1623c351f6006d088cdd

@@ -12,7 +12,7 @@ generation: 2402
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8_reevaluate/multi/seed_3
+source_run: runs/evo/rank_until_frozen_gain8_reevaluate/multi/seed_3
 genotype_file: evo-aclonal-multi_reevaluate_seed3_gen2402.npy
 genotype_sha256: b99eecb3afa57f2f9baddbad9bb14b4c5a550e318ddf176c3561cfce7504a792
 config_hash: abd2861b90319b77365d600c0aa201b8847fb6314dd3ebef056bd71b7b6f8058

@@ -9,7 +9,7 @@ generation: 2400
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8/multi/seed_1
+source_run: runs/evo/rank_until_frozen_gain8/multi/seed_1
 genotype_file: evo-aclonal-multi_seed1_gen2400.npy
 genotype_sha256: 18bac0f652b75bbc892b52f8ee8af715875e065f6498384fd2dad4c639f216c1
 config_hash: 700a86a65a30c809f040ea3a89d8a44752c17412fcc818eadd3ecf79a00f3fdd

@@ -10,7 +10,7 @@ generation: 2419
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8_floor_swapped/single/seed_1
+source_run: runs/evo/rank_until_frozen_gain8_floor_swapped/single/seed_1
 genotype_file: evo-aclonal-single_floor_swapped_seed1_gen2419.npy
 genotype_sha256: 5ac024c89af177f54293f452dcac878ce82c12a714776badd1349b0e1f7aa8db
 config_hash: 5cfc54a7f1d05f41aefdfaa1456f4edeb83f81dc6dbfad3400efaf282774c2af

@@ -10,7 +10,7 @@ generation: 2467
 kind: best
 cloned_robot: null
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8/single/seed_1
+source_run: runs/evo/rank_until_frozen_gain8/single/seed_1
 genotype_file: evo-aclonal-single_seed1_gen2467.npy
 genotype_sha256: fddf7606b15e0f2baa43e7381be953aed85b0e36e57476ae7a8cab4a9726d381
 config_hash: 185e57c2b0f40e00bb81462ad4a7cad913ba1d93c985c04104c8640a842e005e

@@ -9,7 +9,7 @@ generation: 2467
 kind: best_most_plastic_clones
 cloned_robot: 0
 robots: 5
-source_run: /work/main/runs/evo/rank_until_frozen_gain8/single/seed_1
+source_run: runs/evo/rank_until_frozen_gain8/single/seed_1
 genotype_file: evo-aclonal-single_seed1_gen2467_plastic0_clones.npy
 genotype_sha256: e781ab9b01ada34b57c8f02c00dc325716829853e6d51f4dfe64de591a985ea9
 config_hash: 185e57c2b0f40e00bb81462ad4a7cad913ba1d93c985c04104c8640a842e005e

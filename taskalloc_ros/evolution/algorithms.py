@@ -319,13 +319,14 @@ class EvoAclonalSingle(_Truncated):
     def __init__(self, cfg: Mapping):
         super().__init__(cfg)
         self.team_formation = str(cfg["evolution"]["team_formation"])
+        self.plasticity_in_fitness = cfg["evolution"]["single_fitness"] == "M_bar_plus_L_bar"
         self.groups = op.random_genotypes(self.rng, (self.n_groups, self.robots, self.genes))
 
     def _pending(self) -> np.ndarray:
         return self.groups
 
     def _tell(self, M_bar, L_bar) -> ToldGeneration:
-        fitness = M_bar + L_bar
+        fitness = M_bar + L_bar if self.plasticity_in_fitness else M_bar
         told = self._told(self.groups.copy(), M_bar, L_bar, fitness=fitness)
         elite, best, weights = self._parents(fitness)
 

@@ -182,11 +182,21 @@ def ship_group(run_dir: str | Path, *, kind: str = "best", generation: int | Non
     provenance = {"condition": condition,
                   "condition_label": CONDITION_LABELS.get(condition, condition),
                   "seed": seed, "generation": picked.generation, "kind": picked.kind,
-                  "cloned_robot": picked.robot, "source_run": str(run_dir.resolve())}
+                  "cloned_robot": picked.robot, "source_run": run_label(run_dir)}
     return _write_shipped(picked.group, run_cfg, provenance,
                           name or default_name(condition, seed, picked, provisional),
                           out_dir=out_dir, provisional=provisional, note=note, force=force,
                           say=say)
+
+
+def run_label(run_dir: Path) -> str:
+    """Return where a run folder is, relative to the working directory when it lies inside it
+    (`runs/evo/...`, which travels with the repository), else its absolute path."""
+    path = Path(run_dir).resolve()
+    try:
+        return path.relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return str(path)
 
 
 def ship_genotypes(group_file: str | Path, run_cfg: Config, *, name: str, label: str,
