@@ -396,7 +396,7 @@ variants:
       sensors: {ir_peak: 2.0, ir_noise: 0.15}
     conditions: [single, multi]
   rank_until_frozen_gain8_ir_peak2_noise10_elites50:
-    description: "diagnostic, not the paper (Section 6.2 keeps one elite group): the defaults with the best 50 of evo-aclonal-single's 100 groups kept whole each generation (and re-evaluated on the new trial seeds, as every group is), the others bred as written. Sixteenth screen. The hypothesis: what lets evo-aclonal-multi find and keep floor readers and not single is NSGA-II's survival of the best half of parents and offspring, which keeps a reader's team whole while its recomposed offspring fail (fifth screen: recomposition loses a reader within 20 generations with one or five elites)"
+    description: "diagnostic, not the paper (Section 6.2 keeps one elite group): the defaults with the best 50 of evo-aclonal-single's 100 groups kept whole each generation (and re-evaluated on the new trial seeds, as every group is), the others bred as written. Sixteenth screen. The hypothesis: what lets evo-aclonal-multi find and keep floor readers and not single is NSGA-II's survival of the best half of parents and offspring, which keeps a reader's team whole while its recomposed offspring fail (fifth screen: recomposition loses a reader within 20 generations with one or five elites). Measured: from generation 0 (seed 1) it never leaves home (best in-run M_bar 3.0 in all 1500 generations; stopped there); run on from evo-aclonal-multi seed 1's final population it keeps two or three readers in its best group, 5.56 and 5.35 held-out at generation 199 (seeds 1 and 2), where the paper's single loses them (3.34 and 3.48; screen_16/seeded_population.csv)"
     config:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate, elites: 50}
       trial: {frozen_robot_scores: until_frozen}
@@ -404,7 +404,7 @@ variants:
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
     conditions: [single]
   rank_until_frozen_gain8_ir_peak2_noise10_M_only:
-    description: "diagnostic, not the paper (eq. 7 scores evo-aclonal-single by F_bar = M_bar + L_bar): the defaults with evo-aclonal-single selecting on M_bar alone (evolution.single_fitness M_bar). Sixteenth screen. The hypothesis: the plasticity index L_bar, which a robot that forages by chance (p = 0.5 in both environments) maximises, holds single's robots environment-blind, where evo-aclonal-multi keeps groups of high M_bar on its front whatever their L_bar"
+    description: "diagnostic, not the paper (eq. 7 scores evo-aclonal-single by F_bar = M_bar + L_bar): the defaults with evo-aclonal-single selecting on M_bar alone (evolution.single_fitness M_bar). Sixteenth screen. The hypothesis: the plasticity index L_bar, which a robot that forages by chance (p = 0.5 in both environments) maximises, holds single's robots environment-blind, where evo-aclonal-multi keeps groups of high M_bar on its front whatever their L_bar. Measured (seed 1, 2500 generations): leaves home at generation 968 (the defaults: 493); best-group test 4.27 (the defaults: 4.23), two env-blind chance foragers, no reader; run on from evo-aclonal-multi seed 1's readers it loses them as the paper's single does (4.16 at generation 199)"
     config:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate, single_fitness: M_bar}
       trial: {frozen_robot_scores: until_frozen}

@@ -5,7 +5,9 @@ python docs/evolvability/collect_runs.py runs/evo VARIANT/CONDITION/SEED ... > r
 running median (25) of the in-run best M_bar first reaches 3.5 / 4.5 / 5.5, the final
 generation's best group on the held-out stream (evolvability.json, E = 80), and the
 best-group test of `taskalloc postevaluate --config config/postevaluation_light.yaml`
-(the last 100 generations' best groups, held-out, E = 80).
+(the last 100 generations' best groups, held-out, E = 80). A run stopped before its end
+(no evolvability.json, no post-evaluation) gets its generations and thresholds, the rest
+blank.
 """
 import csv
 import json
@@ -26,11 +28,16 @@ def main(root: Path, runs: list[str]) -> None:
         variant, condition, seed = name.split("/")
         run = root / variant / condition / f"seed_{seed}"
         best = running_median(best_M_bar_per_generation(run), 25)
-        final = json.loads((run / "evolvability.json").read_text())["final"]
-        group = json.loads((run / "postevaluation" / "summary.json").read_text())["best_group"]
-        out.writerow([variant, condition, seed, len(best)] +
-                     [("" if (g := first_reaching(best, x)) is None else g) for x in (3.5, 4.5, 5.5)] +
-                     [round(final["M_bar"], 4), round(final["correct_A"], 3),
+        thresholds = [("" if (g := first_reaching(best, x)) is None else g)
+                      for x in (3.5, 4.5, 5.5)]
+        finished = run / "evolvability.json", run / "postevaluation" / "summary.json"
+        if not all(path.exists() for path in finished):
+            out.writerow([variant, condition, seed, len(best), *thresholds] + [""] * 7)
+            continue
+        final = json.loads(finished[0].read_text())["final"]
+        group = json.loads(finished[1].read_text())["best_group"]
+        out.writerow([variant, condition, seed, len(best), *thresholds,
+                      round(final["M_bar"], 4), round(final["correct_A"], 3),
                       round(final["correct_B"], 3), round(group["M_bar"], 4),
                       round(group["L_bar"], 4), group["generation"], group["distinct"]])
 
