@@ -411,3 +411,11 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
     conditions: [single]
+  rank_until_frozen_gain8_ir_peak2_noise10_per_group:
+    description: "the defaults + the second reading of Section 6.2's team formation (evolution.team_formation per_group: two groups selected once per new group, 'this process is repeated to form the new groups', each member from a random member of the first crossed with a random member of the second), open point 14. Sixteenth screen: whether a new team resampled from one good team keeps the readers that recomposition from five teams loses. Measured (run on from evo-aclonal-multi seed 1's final population, 200 generations): readers in the best group in 9 of 12 samples from generation 100 on, best groups' held-out medians 4.55 and 4.13 (seeds 1, 2), between the paper's first reading (3.56, 3.68) and 50 elites (5.32, 4.95); screen_16/seeded_population.csv"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate, team_formation: per_group}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0, ir_noise: 0.10}
+    conditions: [single]
