@@ -27,7 +27,7 @@ from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.randomness import STREAM_EVOLUTION
 from taskalloc_ros.evolution.algorithms import make_algorithm
 from taskalloc_ros.postevaluation.evolvability import ExperimentRun, load_experiment, run_config
-from team_series import CLASSES, team_row
+from team_series import CLASSES, held_out_classes, team_row
 
 EXPERIMENT = Path(__file__).resolve().parents[3] / "config" / "evolvability.yaml"
 
@@ -46,9 +46,9 @@ def seeded_genotypes(parents: np.ndarray, cfg) -> tuple[np.ndarray, np.ndarray]:
     way (on the held-out trials, in its own group)."""
     genotypes, reads = [], []
     for group in parents:
-        row = team_row(group, cfg, per_type=20, robots=True)
+        _, _, classes = held_out_classes(group, cfg, per_type=20)
         genotypes += list(group)
-        reads += [name == "readers" for name in row["classes"]]
+        reads += [name == "readers" for name in classes]
     return np.array(genotypes), np.array(reads)
 
 

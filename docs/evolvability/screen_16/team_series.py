@@ -48,19 +48,23 @@ def robot_class(forages_a: float, forages_b: float) -> str:
     return "patrollers"
 
 
-def team_row(group: np.ndarray, cfg, per_type: int, robots: bool = False) -> dict:
-    """Held-out scores and the class counts of one group (R, 103); with `robots`, also each
-    robot's class ("classes")."""
+def held_out_classes(group: np.ndarray, cfg, per_type: int) -> tuple[object, dict, list[str]]:
+    """One group (R, 103) on the held-out stream: the evaluation, its behaviour() and each
+    robot's class."""
     ev = evaluate_groups(group[None], cfg, run_seed=int(cfg["evolution"]["seed"]), generation=0,
                          stream=STREAM_POSTEVALUATION,
                          sequences=postevaluation_sequences(per_type), engine="batch")
     b = behaviour(ev)
-    classes = [robot_class(a, bb) for a, bb in zip(b["robot_forages_A"], b["robot_forages_B"])]
+    return ev, b, [robot_class(a, bb) for a, bb in zip(b["robot_forages_A"], b["robot_forages_B"])]
+
+
+def team_row(group: np.ndarray, cfg, per_type: int) -> dict:
+    """Held-out scores and the class counts of one group (R, 103)."""
+    ev, b, classes = held_out_classes(group, cfg, per_type)
     return {"M_bar": round(float(ev.M_bar[0]), 4),
             "correct_A": round(b["correct_A"], 3), "correct_B": round(b["correct_B"], 3),
             "foragers_A": round(b["foragers_A"], 2), "foragers_B": round(b["foragers_B"], 2),
-            **{name: classes.count(name) for name in CLASSES},
-            **({"classes": classes} if robots else {})}
+            **{name: classes.count(name) for name in CLASSES}}
 
 
 def main() -> None:

@@ -24,10 +24,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 DEFAULTS = "rank_until_frozen_gain8_ir_peak2_noise10"
 
 
+def variant_label(variant: str, defaults: str = "defaults") -> str:
+    """A variant's name past the defaults' ('M_only'), or `defaults` for the defaults' own."""
+    return variant.removeprefix(DEFAULTS).lstrip("_") or defaults
+
+
 def run_label(run: PurePosixPath) -> str:
-    """'defaults seed_1' or 'M_only seed_1': the variant's name past the defaults', and the seed."""
-    variant = run.parts[-3].removeprefix(DEFAULTS).lstrip("_") or "defaults"
-    return f"{variant} {run.parts[-1]}"
+    """'defaults seed_1' or 'M_only seed_1': the variant's label and the seed."""
+    return f"{variant_label(run.parts[-3])} {run.parts[-1]}"
 
 
 def read_series(paths):
@@ -49,7 +53,7 @@ def seeded_panel(ax, path) -> None:
     runs = defaultdict(list)
     with open(path) as f:
         for row in csv.DictReader(f):
-            variant = row["variant"].removeprefix(DEFAULTS).lstrip("_") or "defaults (paper)"
+            variant = variant_label(row["variant"], "defaults (paper)")
             runs[f"{variant}, seed {row['seed']}"].append(
                 (int(row["generation"]), float(row["M_bar"]), int(row["readers"])))
     for label, points in sorted(runs.items()):
