@@ -101,9 +101,11 @@ def mixed_teams(reads: np.ndarray, robots: int, per_count: int, rng) -> np.ndarr
     return np.array(teams, dtype=np.int64).reshape(-1, robots)
 
 
-def summary(rows: list[dict], kept: float, run: str) -> str:
-    lines = [f"{run}: a reader (in its own group) still reads in {100 * kept:.0f} % of its "
-             "slots in random groups"]
+def summary(rows: list[dict], kept: list, run: str) -> str:
+    """The stderr table of one run: M_bar by own readers, and how often readers still read."""
+    lines = [f"{run}: a reader (in its own group) still reads in {100 * np.mean(kept):.0f} % "
+             "of its slots in random groups" if kept else
+             f"{run}: no robot reads the floor in its own group"]
     for kind in ("own", "random", "mixed"):
         chosen = [r for r in rows if r["kind"] == kind]
         for n in sorted({r["own_readers"] for r in chosen}):
@@ -111,6 +113,35 @@ def summary(rows: list[dict], kept: float, run: str) -> str:
             lines.append(f"  {kind:6s} groups with {n} own readers: {len(scores):3d} groups, "
                          f"M_bar median {np.median(scores):.2f}, mean {np.mean(scores):.2f}")
     return "\n".join(lines)
+
+
+def one_run(run: Path, args) -> tuple[list[dict], list[dict], list]:
+    """A run's group rows, reader rows, and whether each reader still reads in random groups."""
+    cfg = load_config(run / "config.yaml")
+    parents = final_parents(run)
+    robots = parents.shape[1]
+    name = run.as_posix()
+    own = held_out(parents, cfg, args.per_type)
+    reads = np.concatenate([reads_in(own, g) for g in range(len(parents))])
+    own_members = np.arange(reads.size).reshape(len(parents), robots)
+    rows = [group_row(name, "own", g, own, g, int(reads[team].sum()))
+            for g, team in enumerate(own_members)]
+    readers = [row for g, team in enumerate(own_members)
+               for row in reader_rows(name, "own", g, own, g, team, reads)]
+    genotypes = parents.reshape(-1, parents.shape[-1])
+    rng = np.random.default_rng(args.seed)
+    kept = []
+    for kind, members in (("random", random_teams(len(genotypes), robots, args.teams, rng)),
+                          ("mixed", mixed_teams(reads, robots, args.mixed, rng))):
+        if not len(members):
+            continue
+        drawn = held_out(genotypes[members], cfg, args.per_type)
+        for t, team in enumerate(members):
+            rows.append(group_row(name, kind, t, drawn, t, int(reads[team].sum())))
+            readers += reader_rows(name, kind, t, drawn, t, team, reads)
+            if kind == "random":
+                kept += list(reads_in(drawn, t)[reads[team]])
+    return rows, readers, kept
 
 
 def main() -> None:
@@ -126,35 +157,11 @@ def main() -> None:
     out.writeheader()
     readers = []
     for run in args.runs:
-        cfg = load_config(run / "config.yaml")
-        parents = final_parents(run)
-        robots = parents.shape[1]
-        own = held_out(parents, cfg, args.per_type)
-        reads = np.concatenate([reads_in(own, g) for g in range(len(parents))])
-        rows = [group_row(run.as_posix(), "own", g, own, g,
-                          int(reads[g * robots:(g + 1) * robots].sum()))
-                for g in range(len(parents))]
-        genotypes = parents.reshape(-1, parents.shape[-1])
-        rng = np.random.default_rng(args.seed)
-        own_members = np.arange(len(genotypes)).reshape(len(parents), robots)
-        readers += [row for g, team in enumerate(own_members)
-                    for row in reader_rows(run.as_posix(), "own", g, own, g, team, reads)]
-        kept = []
-        for kind, members in (("random", random_teams(len(genotypes), robots, args.teams, rng)),
-                              ("mixed", mixed_teams(reads, robots, args.mixed, rng))):
-            if not len(members):
-                continue
-            drawn = held_out(genotypes[members], cfg, args.per_type)
-            for t, team in enumerate(members):
-                rows.append(group_row(run.as_posix(), kind, t, drawn, t, int(reads[team].sum())))
-                readers += reader_rows(run.as_posix(), kind, t, drawn, t, team, reads)
-                if kind == "random":
-                    kept += list(reads_in(drawn, t)[reads[team]])
-        for row in rows:
-            out.writerow(row)
+        rows, run_readers, kept = one_run(run, args)
+        out.writerows(rows)
         sys.stdout.flush()
-        print(summary(rows, float(np.mean(kept)) if kept else float("nan"), run.as_posix()),
-              file=sys.stderr, flush=True)
+        readers += run_readers
+        print(summary(rows, kept, run.as_posix()), file=sys.stderr, flush=True)
     if args.readers:
         with open(args.readers, "w", newline="") as handle:
             table = csv.DictWriter(handle, READER_FIELDS)
