@@ -25,11 +25,9 @@ import numpy as np
 
 import taskalloc_ros  # noqa: F401  (registers the engines)
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import build_draws
-from taskalloc_ros.core.model import Model
+from taskalloc_ros.core.evaluate import evaluate_controllers
 from taskalloc_ros.core.params import FLOOR, N_IR
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.core.trial import needs_repositioning
 from taskalloc_ros.evolution.run import load_results
 from taskalloc_ros.graph.compiled import CompiledCTRNNController, CompiledTrial, warm_up
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
@@ -54,30 +52,33 @@ def phase_name(trial) -> str:
     return "phase2_first100" if first else "phase2_rest"
 
 
+class CountingTrial(CompiledTrial):
+    """The compiled trial, counting each step's robots in the nest and in contact.
+
+    counts: {(environment, phase): [robot-steps, in nest, contact, contact in nest]}, set on
+    the class before a run; contact: the IR reading above which a robot is in contact.
+    """
+
+    counts: dict = {}
+    contact = 0.3
+
+    def read_sensors(self) -> np.ndarray:
+        raw = super().read_sensors()
+        nest = raw[:, FLOOR] > 0.25
+        touch = raw[:, :N_IR].max(axis=1) > self.contact
+        self.counts["AB"[self.env_code], phase_name(self)] += [
+            len(raw), nest.sum(), touch.sum(), (nest & touch).sum()]
+        return raw
+
+
 def count_contacts(group: np.ndarray, cfg, per_type: int, contact: float) -> dict:
-    """{(environment, phase): [robot-steps, in nest, contact, contact in nest]}."""
-    sequences = postevaluation_sequences(per_type)
-    model = Model.from_config(cfg)
-    draws = build_draws(cfg, 1, len(group), sequences, int(cfg["evolution"]["seed"]), 0,
-                        STREAM_POSTEVALUATION)
-    counts = defaultdict(lambda: np.zeros(4, dtype=np.int64))
-    for s, sequence in enumerate(sequences):
-        controllers = [CompiledCTRNNController(genes, cfg) for genes in group]
-        trials, records, poses = draws.trials[draws.draw_of_job[0, s]], [], None
-        for v, environment in enumerate(sequence):
-            if needs_repositioning(records[-1] if records else None):
-                poses = trials[v].start_poses
-            trial = CompiledTrial(model, trials[v], environment, poses)
-            while not trial.done:
-                raw = trial.read_sensors()
-                nest = raw[:, FLOOR] > 0.25
-                touch = raw[:, :N_IR].max(axis=1) > contact
-                counts[environment, phase_name(trial)] += [len(raw), nest.sum(), touch.sum(),
-                                                           (nest & touch).sum()]
-                trial.advance([c.act(raw[r]) for r, c in enumerate(controllers)])
-            records.append(trial.record(s, v))
-            poses = trial.poses.copy()
-    return counts
+    """{(environment, phase): [robot-steps, in nest, contact, contact in nest]} of a group."""
+    CountingTrial.counts = defaultdict(lambda: np.zeros(4, dtype=np.int64))
+    CountingTrial.contact = contact
+    evaluate_controllers([[CompiledCTRNNController(genes, cfg) for genes in group]], cfg,
+                         run_seed=int(cfg["evolution"]["seed"]), stream=STREAM_POSTEVALUATION,
+                         sequences=postevaluation_sequences(per_type), trial_class=CountingTrial)
+    return CountingTrial.counts
 
 
 def main() -> None:
