@@ -18,12 +18,14 @@ from taskalloc_ros.postevaluation.evolvability import (best_M_bar_per_generation
                                                        running_median)
 
 
+COLUMNS = ["variant", "condition", "seed", "generations", "first_3.5", "first_4.5", "first_5.5",
+           "final_M_bar", "final_correct_A", "final_correct_B", "best_group_M_bar",
+           "best_group_L_bar", "best_group_generation", "distinct_groups_tested"]
+
+
 def main(root: Path, runs: list[str]) -> None:
     out = csv.writer(sys.stdout)
-    out.writerow(["variant", "condition", "seed", "generations", "first_3.5", "first_4.5",
-                  "first_5.5", "final_M_bar", "final_correct_A", "final_correct_B",
-                  "best_group_M_bar", "best_group_L_bar", "best_group_generation",
-                  "distinct_groups_tested"])
+    out.writerow(COLUMNS)
     for name in runs:
         variant, condition, seed = name.split("/")
         run = root / variant / condition / f"seed_{seed}"
@@ -32,7 +34,8 @@ def main(root: Path, runs: list[str]) -> None:
                       for x in (3.5, 4.5, 5.5)]
         finished = run / "evolvability.json", run / "postevaluation" / "summary.json"
         if not all(path.exists() for path in finished):
-            out.writerow([variant, condition, seed, len(best), *thresholds] + [""] * 7)
+            known = [variant, condition, seed, len(best), *thresholds]
+            out.writerow(known + [""] * (len(COLUMNS) - len(known)))
             continue
         final = json.loads(finished[0].read_text())["final"]
         group = json.loads(finished[1].read_text())["best_group"]

@@ -42,13 +42,12 @@ from collections import Counter
 
 import numpy as np
 
-import taskalloc_ros  # noqa: F401  (registers the engines)
+from held_out import held_out_controllers, scores
+
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import evaluate_controllers
 from taskalloc_ros.core.params import CAMERA, FLOOR
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.graph.compiled import CompiledTrial, warm_up
-from taskalloc_ros.postevaluation.evolvability import behaviour
+from taskalloc_ros.graph.compiled import warm_up
 from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 
 GREEN, RED = 1, 2
@@ -143,23 +142,14 @@ class ContactAllocator:
         return TURN
 
 
-def row_of(ev, **setting) -> dict:
-    """The row of one evaluated group."""
-    b = behaviour(ev)
-    return {**setting, "M_bar": round(float(ev.M_bar[0]), 4),
-            "correct_A": round(b["correct_A"], 3), "correct_B": round(b["correct_B"], 3),
-            "foragers_A": round(b["foragers_A"], 2), "foragers_B": round(b["foragers_B"], 2),
-            "collisions": round(b["collisions_per_trial"], 2)}
-
-
 def reference_rows(cfg, per_type: int) -> list[dict]:
     """Stay-home and the rule-based robots (with ids) on the same trials."""
     from taskalloc_ros.postevaluation.reference import RULE_BASED, STAY_HOME, evaluate_reference
 
-    return [row_of(evaluate_reference(name, cfg, run_seed=int(cfg["evolution"]["seed"]),
-                                      stream=STREAM_POSTEVALUATION,
-                                      sequences=postevaluation_sequences(per_type)),
-                   rule=name, env_a="", env_b="", contact="", window="")
+    return [{"rule": name, "env_a": "", "env_b": "", "contact": "", "window": "",
+             **scores(evaluate_reference(name, cfg, run_seed=int(cfg["evolution"]["seed"]),
+                                         stream=STREAM_POSTEVALUATION,
+                                         sequences=postevaluation_sequences(per_type)))}
             for name in (STAY_HOME, RULE_BASED)]
 
 
@@ -169,13 +159,10 @@ def measure(cfg, per_type: int, rule: str, env_a: int, env_b: int, contact: floa
     decisions = Counter()
     group = [ContactAllocator(rule, env_a, env_b, contact, window, decisions)
              for _ in range(int(cfg["trial"]["robots"]))]
-    ev = evaluate_controllers([group], cfg, run_seed=int(cfg["evolution"]["seed"]),
-                              stream=STREAM_POSTEVALUATION,
-                              sequences=postevaluation_sequences(per_type),
-                              trial_class=CompiledTrial)
+    ev = held_out_controllers(group, cfg, per_type)
     total = max(1, sum(decisions.values()))
-    return {**row_of(ev, rule=rule, env_a=env_a, env_b=env_b, contact=contact, window=window),
-            **{f"touching_{n}": round(decisions[n] / total, 3) for n in range(4)}}
+    return {"rule": rule, "env_a": env_a, "env_b": env_b, "contact": contact, "window": window,
+            **scores(ev), **{f"touching_{n}": round(decisions[n] / total, 3) for n in range(4)}}
 
 
 def main() -> None:

@@ -25,16 +25,13 @@ from pathlib import Path
 
 import numpy as np
 
-import taskalloc_ros  # noqa: F401  (registers the engines)
+from held_out import best_group, held_out
+
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import evaluate_groups
 from taskalloc_ros.core.fitness import allocation_correct
 from taskalloc_ros.core.params import (ENV_A, ENV_B, TASK_F, TASK_NONE, TASK_P,
                                        allocation_rule_code)
-from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.evolution.run import load_results
 from taskalloc_ros.postevaluation.evolvability import ExperimentRun, load_experiment, run_config
-from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 
 EXPERIMENT = Path(__file__).resolve().parents[3] / "config" / "evolvability.yaml"
 
@@ -73,10 +70,7 @@ def groups_of(run: Path, parents: bool) -> np.ndarray:
     if parents:
         with np.load(run / "checkpoint.npz") as state:
             return np.array(state["state__parents"])
-    tested = run / "postevaluation" / "best_group.npy"
-    if tested.exists():
-        return np.load(tested)[None]
-    return load_results(run)["best_groups"][-1:]
+    return best_group(run)[None]
 
 
 def variant_config(name: str):
@@ -91,9 +85,7 @@ def variant_config(name: str):
 def write_rows(out, name: str, groups: np.ndarray, cfg, per_type: int) -> None:
     """Evaluate the groups on the held-out trials and write one row each."""
     rule = allocation_rule_code(cfg["trial"]["allocation_rule"])
-    evaluation = evaluate_groups(groups, cfg, run_seed=int(cfg["evolution"]["seed"]),
-                                 generation=0, stream=STREAM_POSTEVALUATION,
-                                 sequences=postevaluation_sequences(per_type), engine="batch")
+    evaluation = held_out(groups, cfg, per_type)
     for g in range(len(groups)):
         out.writerow(coordination_row(name, g, evaluation, g, rule))
 

@@ -30,13 +30,10 @@ import sys
 
 import numpy as np
 
-import taskalloc_ros  # noqa: F401  (registers the engines)
-from taskalloc_ros.core.evaluate import evaluate_controllers
+from held_out import held_out_controllers, scores
+
 from taskalloc_ros.core.params import FLOOR
-from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.graph.compiled import CompiledCTRNNController, CompiledTrial, warm_up
-from taskalloc_ros.postevaluation.evolvability import behaviour
-from taskalloc_ros.postevaluation.selection import postevaluation_sequences
+from taskalloc_ros.graph.compiled import CompiledCTRNNController, warm_up
 from taskalloc_ros.postevaluation.shipped import find_shipped
 
 CONTACT = 0.3
@@ -91,14 +88,7 @@ def evaluate(shipped, args, rule: str, thresholds) -> dict:
     Hybrid.decisions = []
     group = [Hybrid(shipped.group[args.forager], shipped.group[args.patroller], shipped.cfg,
                     rule, thresholds) for _ in range(len(shipped.group))]
-    ev = evaluate_controllers([group], shipped.cfg, run_seed=1, stream=STREAM_POSTEVALUATION,
-                              sequences=postevaluation_sequences(args.per_type),
-                              trial_class=CompiledTrial)
-    b = behaviour(ev)
-    return {"M_bar": round(float(ev.M_bar[0]), 4), "correct_A": round(b["correct_A"], 3),
-            "correct_B": round(b["correct_B"], 3), "foragers_A": round(b["foragers_A"], 2),
-            "foragers_B": round(b["foragers_B"], 2),
-            "collisions": round(b["collisions_per_trial"], 2)}
+    return scores(held_out_controllers(group, shipped.cfg, args.per_type, run_seed=1))
 
 
 def best_split(decisions: list, robots: int) -> dict:

@@ -23,24 +23,15 @@ from pathlib import Path
 
 import numpy as np
 
-import taskalloc_ros  # noqa: F401  (registers the engines)
+from held_out import best_group, held_out_controllers
+
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import evaluate_controllers
 from taskalloc_ros.core.params import FLOOR, N_IR
-from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.evolution.run import load_results
 from taskalloc_ros.graph.compiled import CompiledCTRNNController, CompiledTrial, warm_up
-from taskalloc_ros.postevaluation.selection import postevaluation_sequences
 
 CHOICE_STEPS = 100   # the first steps of Phase 2, where a robot's task is decided
 PHASES = ("phase1", "phase2_first100", "phase2_rest", "phase3")
 FIELDS = ["run", "environment", "phase", "robot_steps", "in_nest", "contact", "contact_in_nest"]
-
-
-def best_group(run: Path) -> np.ndarray:
-    """The run's tested best group (R, genes), or its final in-run best group."""
-    tested = run / "postevaluation" / "best_group.npy"
-    return np.load(tested) if tested.exists() else load_results(run)["best_groups"][-1]
 
 
 def phase_name(trial) -> str:
@@ -75,9 +66,8 @@ def count_contacts(group: np.ndarray, cfg, per_type: int, contact: float) -> dic
     """{(environment, phase): [robot-steps, in nest, contact, contact in nest]} of a group."""
     CountingTrial.counts = defaultdict(lambda: np.zeros(4, dtype=np.int64))
     CountingTrial.contact = contact
-    evaluate_controllers([[CompiledCTRNNController(genes, cfg) for genes in group]], cfg,
-                         run_seed=int(cfg["evolution"]["seed"]), stream=STREAM_POSTEVALUATION,
-                         sequences=postevaluation_sequences(per_type), trial_class=CountingTrial)
+    held_out_controllers([CompiledCTRNNController(genes, cfg) for genes in group], cfg,
+                         per_type, trial_class=CountingTrial)
     return CountingTrial.counts
 
 

@@ -32,11 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-import taskalloc_ros  # noqa: F401  (registers the engines)
+from held_out import held_out, scores
+
 from taskalloc_ros.core.config import load_config
-from taskalloc_ros.core.evaluate import evaluate_groups
-from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION
-from taskalloc_ros.postevaluation.evolvability import behaviour, postevaluation_sequences
+from taskalloc_ros.postevaluation.evolvability import behaviour
 
 READS = 0.3   # f_A - f_B at which a robot reads the floor (screen_16/team_series.py)
 FIELDS = ["run", "kind", "team", "M_bar", "correct_A", "correct_B", "foragers_A",
@@ -51,13 +50,6 @@ def final_parents(run: Path) -> np.ndarray:
         return np.array(state["state__parents"])
 
 
-def held_out(groups: np.ndarray, cfg, per_type: int):
-    """Every group (G, R, genes) on the same held-out trials."""
-    return evaluate_groups(groups, cfg, run_seed=int(cfg["evolution"]["seed"]), generation=0,
-                           stream=STREAM_POSTEVALUATION,
-                           sequences=postevaluation_sequences(per_type), engine="batch")
-
-
 def reads_in(evaluation, group: int) -> np.ndarray:
     """Whether each robot of one evaluated group reads the floor the right way, in it."""
     b = behaviour(evaluation, group)
@@ -66,14 +58,9 @@ def reads_in(evaluation, group: int) -> np.ndarray:
 
 def group_row(run: str, kind: str, team: int, evaluation, group: int, own_readers: int) -> dict:
     """One evaluated group's row: its scores, behaviour and readers."""
-    b = behaviour(evaluation, group)
-    return {"run": run, "kind": kind, "team": team,
-            "M_bar": round(float(evaluation.M_bar[group]), 4),
-            "correct_A": round(b["correct_A"], 3), "correct_B": round(b["correct_B"], 3),
-            "foragers_A": round(b["foragers_A"], 2), "foragers_B": round(b["foragers_B"], 2),
-            "collisions": round(b["collisions_per_trial"], 2),
-            "frozen": round(b["frozen_per_trial"], 2), "own_readers": own_readers,
-            "readers_here": int(reads_in(evaluation, group).sum())}
+    return {"run": run, "kind": kind, "team": team, **scores(evaluation, group),
+            "frozen": round(behaviour(evaluation, group)["frozen_per_trial"], 2),
+            "own_readers": own_readers, "readers_here": int(reads_in(evaluation, group).sum())}
 
 
 def reader_rows(run: str, kind: str, team: int, evaluation, group: int, members,
