@@ -32,6 +32,20 @@ def genotypes(robots, seed=0):
 # --- selection logic ----------------------------------------------------------------------------
 
 
+@pytest.mark.parametrize("overlay, last_generations", [("postevaluation_paper_best.yaml", 1000),
+                                                       ("postevaluation_light.yaml", 100)])
+def test_postevaluation_overlays_change_only_what_they_cut(overlay, last_generations):
+    """The two cut post-evaluations: the best-group test over the paper's last 1000 generations
+    or the last 100, Figure 5 every 25th generation; no other key moves."""
+    default, cut = load_config(), load_config(ROOT / "config" / overlay)
+    assert cut["postevaluation"]["last_generations"] == last_generations
+    assert cut["postevaluation"]["trajectory_every"] == 25
+    changed = {(section, key) for section in default.keys() for key in default[section]
+               if default[section][key] != cut[section][key]}
+    assert changed <= {("postevaluation", "last_generations"),
+                       ("postevaluation", "trajectory_every")}
+
+
 def test_postevaluation_uses_40_aba_and_40_bab_sequences_240_trials():
     cfg = load_config()
     sequences = sel.postevaluation_sequences(cfg["postevaluation"]["sequences_per_type"])

@@ -22,9 +22,12 @@ def run_seed_of(cfg, run_seed: int | None) -> int:
     return int(cfg["evolution"]["seed"]) if run_seed is None else int(run_seed)
 
 
-def held_out(groups: np.ndarray, cfg, per_type: int, run_seed: int | None = None):
-    """Every CTRNN group (G, R, genes) on the same held-out trials (batch engine)."""
-    return evaluate_groups(groups, cfg, run_seed=run_seed_of(cfg, run_seed), generation=0,
+def held_out(groups: np.ndarray, cfg, per_type: int, run_seed: int | None = None,
+             generation: int = 0):
+    """Every CTRNN group (G, R, genes) on the same held-out trials (batch engine); `generation`
+    is the post-evaluation stream's draw (0: the post-evaluation's own trials)."""
+    return evaluate_groups(groups, cfg, run_seed=run_seed_of(cfg, run_seed),
+                           generation=generation,
                            stream=STREAM_POSTEVALUATION,
                            sequences=postevaluation_sequences(per_type), engine="batch")
 
