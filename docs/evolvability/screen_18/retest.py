@@ -36,9 +36,12 @@ COLUMNS = ["run", "condition", "seed", "last_generations", "candidates", "median
 
 
 def candidates(run: Path) -> tuple[np.ndarray, np.ndarray]:
-    """The best-group test's distinct groups (G, R, genes) and their held-out M_bar."""
+    """The best-group test's distinct groups (G, R, genes), ranked as the test ranks them
+    (highest held-out M_bar, ties: higher L_bar, then the first), and their held-out M_bar."""
     with np.load(run / "postevaluation" / "best_groups.npz") as data:
-        return data["groups"], data["M_bar"]
+        groups, m_bar, l_bar = data["groups"], data["M_bar"], data["L_bar"]
+    order = np.lexsort((np.arange(len(m_bar)), -l_bar, -m_bar))
+    return groups[order], m_bar[order]
 
 
 def team(evaluation, group: int) -> list[str]:
@@ -50,21 +53,20 @@ def team(evaluation, group: int) -> list[str]:
 def retest_row(run: Path, top: int, generation: int) -> list:
     cfg = load_config(run / "postevaluation" / "config.yaml")
     groups, tested = candidates(run)
-    order = np.argsort(-tested, kind="stable")[:top]
-    again = held_out(groups[order], cfg, int(cfg["postevaluation"]["sequences_per_type"]),
+    again = held_out(groups[:top], cfg, int(cfg["postevaluation"]["sequences_per_type"]),
                      generation=generation)
     winner = scores(again, 0)
-    teams = [team(again, i) for i in range(len(order))]
+    teams = [team(again, i) for i in range(len(again.M_bar))]
     best = np.load(run / "postevaluation" / "best_group.npy")
-    if not np.array_equal(best, groups[order[0]]):
+    if not np.array_equal(best, groups[0]):
         raise SystemExit(f"{run}: best_group.npy is not the highest-scoring candidate")
     summary = json.loads((run / "postevaluation" / "summary.json").read_text())
     return [run.as_posix(), cfg["evolution"]["condition"], cfg["evolution"]["seed"],
             cfg["postevaluation"]["last_generations"], len(tested),
             round(float(np.median(tested)), 4), round(float(np.percentile(tested, 99)), 4),
-            summary["best_group"]["generation"], round(float(tested[order[0]]), 4),
+            summary["best_group"]["generation"], round(float(tested[0]), 4),
             winner["M_bar"], winner["correct_A"], winner["correct_B"], " ".join(teams[0]),
-            len(order), round(float(tested[order].mean()), 4),
+            len(teams), round(float(tested[:top].mean()), 4),
             round(float(again.M_bar.mean()), 4), sum("readers" in t for t in teams)]
 
 
