@@ -54,8 +54,13 @@ def held_out_classes(group: np.ndarray, cfg, per_type: int) -> tuple[object, dic
     ev = evaluate_groups(group[None], cfg, run_seed=int(cfg["evolution"]["seed"]), generation=0,
                          stream=STREAM_POSTEVALUATION,
                          sequences=postevaluation_sequences(per_type), engine="batch")
-    b = behaviour(ev)
-    return ev, b, [robot_class(a, bb) for a, bb in zip(b["robot_forages_A"], b["robot_forages_B"])]
+    return ev, behaviour(ev), team_classes(ev)
+
+
+def team_classes(evaluation, group: int = 0) -> list[str]:
+    """Each robot's class from its foraging shares in A and B in one evaluated group."""
+    b = behaviour(evaluation, group)
+    return [robot_class(a, bb) for a, bb in zip(b["robot_forages_A"], b["robot_forages_B"])]
 
 
 def team_row(group: np.ndarray, cfg, per_type: int) -> dict:

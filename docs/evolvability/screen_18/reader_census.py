@@ -21,7 +21,7 @@ import numpy as np
 DOCS = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(DOCS / "screen_17"), str(DOCS / "screen_16")]
 from held_out import held_out  # noqa: E402
-from retest import team  # noqa: E402
+from team_series import team_classes  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.storage import read_csv  # noqa: E402
@@ -42,7 +42,7 @@ def archive_by_generation(run: Path) -> dict[int, np.ndarray]:
 
 def census_row(run: Path, generation: int, groups: np.ndarray, cfg, per_type: int) -> dict:
     evaluation = held_out(groups, cfg, per_type)
-    readers = [team(evaluation, i).count("readers") for i in range(len(groups))]
+    readers = [team_classes(evaluation, i).count("readers") for i in range(len(groups))]
     with_reader = [float(m) for m, k in zip(evaluation.M_bar, readers) if k]
     without = [float(m) for m, k in zip(evaluation.M_bar, readers) if not k]
     return {"run": run.as_posix(), "generation": generation, "groups": len(groups),

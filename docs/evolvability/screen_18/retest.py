@@ -24,10 +24,9 @@ import numpy as np
 DOCS = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(DOCS / "screen_17"), str(DOCS / "screen_16")]
 from held_out import held_out, scores  # noqa: E402
-from team_series import robot_class  # noqa: E402
+from team_series import team_classes  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
-from taskalloc_ros.postevaluation.evolvability import behaviour  # noqa: E402
 
 COLUMNS = ["run", "condition", "seed", "last_generations", "candidates", "median_M_bar",
            "p99_M_bar", "best_generation", "best_M_bar", "best_retest_M_bar",
@@ -44,19 +43,13 @@ def candidates(run: Path) -> tuple[np.ndarray, np.ndarray]:
     return groups[order], m_bar[order]
 
 
-def team(evaluation, group: int) -> list[str]:
-    """Each robot's class (screen_16/team_series.py) from its foraging shares in A and B."""
-    b = behaviour(evaluation, group)
-    return [robot_class(a, b_) for a, b_ in zip(b["robot_forages_A"], b["robot_forages_B"])]
-
-
 def retest_row(run: Path, top: int, generation: int) -> list:
     cfg = load_config(run / "postevaluation" / "config.yaml")
     groups, tested = candidates(run)
     again = held_out(groups[:top], cfg, int(cfg["postevaluation"]["sequences_per_type"]),
                      generation=generation)
     winner = scores(again, 0)
-    teams = [team(again, i) for i in range(len(again.M_bar))]
+    teams = [team_classes(again, i) for i in range(len(again.M_bar))]
     best = np.load(run / "postevaluation" / "best_group.npy")
     if not np.array_equal(best, groups[0]):
         raise SystemExit(f"{run}: best_group.npy is not the highest-scoring candidate")
