@@ -306,6 +306,10 @@ evolution:
     default: 10
     description: Write a checkpoint every this many generations (and at the end).
     min: 1
+  population_every:
+    default: 0
+    description: Keep the whole evaluated population (groups and scores) of every this many generations in the run folder's populations/ (0 = none); about 0.4 MB each at paper settings. Not a result file.
+    min: 0
   archive_last_generations:
     default: 1000
     description: Keep the best 5 groups (clonal, single) or all Pareto-optimal groups (multi) of each of the last N generations.

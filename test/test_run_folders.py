@@ -78,7 +78,7 @@ def archive_generations(folder):
     {"engine": {"threads": 1, "slots": 3}},
     {"graph": {"step_timeout_s": 9.0, "replay_every": 0, "executor": "single_threaded"}},
     {"evolution": {"checkpoint_every": 2, "evaluator": "graph", "groups_single": 30,
-                   "groups_multi": 10}},
+                   "groups_multi": 10, "population_every": 2}},
     {"postevaluation": {"sequences_per_type": 3}, "study": {"seeds": [7]}},
 ])
 def test_resume_with_settings_that_cannot_change_results_goes_on_byte_identically(
@@ -118,7 +118,7 @@ def test_the_check_names_exactly_the_keys_that_change_results(tmp_path, override
 def test_execution_keys_are_the_listed_ones_and_new_keys_count():
     for key in ("engine.threads", "engine.slots", "graph.replay_every", "graph.compiled",
                 "evolution.checkpoint_every", "evolution.evaluator",
-                "postevaluation.last_generations", "study.seeds"):
+                "evolution.population_every", "postevaluation.last_generations", "study.seeds"):
         assert is_execution_key(key, "clonal"), key
     for key in ("evolution.seed", "evolution.generations", "evolution.archive_last_generations",
                 "evolution.selection", "trial.steps", "world.nest_radius_range_cm",
@@ -128,6 +128,42 @@ def test_execution_keys_are_the_listed_ones_and_new_keys_count():
     assert is_execution_key("evolution.groups_multi", "clonal")
     assert not is_execution_key("evolution.groups_multi", "multi")
     assert not is_execution_key("evolution.groups_multi", ""), "a study keeps every size"
+
+
+@pytest.mark.parametrize("condition", ["single", "multi"])
+def test_population_snapshots_hold_each_kth_evaluated_population_and_change_no_result(
+        tmp_path, condition):
+    reference = tmp_path / "reference"
+    run_evolution(reference, tiny_config(condition), evaluator=synthetic)
+    snapshots = tiny_config(condition, population_every=2)
+    with pytest.raises(Crash):  # dies between two checkpoints, after snapshot 4
+        run_evolution(tmp_path / "run", snapshots, evaluator=crashing(synthetic, 5))
+    run_evolution(tmp_path / "run", snapshots, evaluator=synthetic, resume=True)
+    mine, theirs = result_bytes(tmp_path / "run", condition), result_bytes(reference, condition)
+    for name in ("config.yaml", "summary.json"):  # config.yaml records population_every
+        mine.pop(name), theirs.pop(name)
+    assert mine == theirs
+    summaries = [json.loads((folder / "summary.json").read_text())
+                 for folder in (tmp_path / "run", reference)]
+    for summary in summaries:
+        summary["files"].pop("config.yaml")
+    assert summaries[0] == summaries[1]
+    kept = sorted(p.name for p in (tmp_path / "run" / "populations").iterdir())
+    assert kept == [f"generation_{g:05d}.npz" for g in (0, 2, 4, 6)]
+    best = np.load(reference / "best_groups.npy")
+    rows = (reference / "generations.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    for generation in (0, 2, 4, 6):
+        population = run_module.read_population(tmp_path / "run", generation)
+        M_bar, L_bar = synthetic(population["groups"], generation)
+        np.testing.assert_array_equal(population["M_bar"], M_bar)  # the scores of these groups
+        np.testing.assert_array_equal(population["L_bar"], L_bar)
+        row = dict(zip(header, rows[1 + generation].split(",")))
+        place = int(row["best_group"])
+        np.testing.assert_array_equal(population["groups"][place], best[generation])
+        assert population["groups"].shape == (6, 5, 103)
+    with pytest.raises(RunError, match="population_every"):
+        run_module.read_population(tmp_path / "run", 3)
 
 
 # --- 2. growing a run -------------------------------------------------------------------------

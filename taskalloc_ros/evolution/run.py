@@ -11,6 +11,10 @@ Layout of a run folder (result files are byte-identical between two runs of the 
     summary.json           written last: the run is finished when it exists
     checkpoint.npz         algorithm state and log lengths, rewritten atomically every k gens
     timings.log            wall-clock seconds (and robot-steps) per generation (not a result file)
+    populations/           with evolution.population_every = k > 0: generation_NNNNN.npz every k
+                           generations, each the whole evaluated population (groups, M_bar,
+                           L_bar, F_bar); not a result file, written atomically, rewritten
+                           identically when a resumed run passes the generation again
     .lock                  flock'ed by the process running the folder; holds its pid and host
 
 Every name inside is relative: a folder can be moved or copied elsewhere and resumed there.
@@ -53,6 +57,7 @@ ARCHIVE_INDEX = "archive.csv"
 SUMMARY = "summary.json"
 CHECKPOINT = "checkpoint.npz"
 TIMINGS = "timings.log"
+POPULATIONS = "populations"
 LOCK = ".lock"
 ARCHIVE_LOG = "archive_log.csv"  # the untrimmed archive.csv while `finish` trims a grown run
 GROUP_LOGS = ("best_groups", "best_L_groups", "archive_groups")
@@ -156,6 +161,7 @@ EXECUTION_KEYS = (
     "graph.",                        # the graph's transport, timeouts, retries, replays, markers
     "evolution.evaluator",           # batch or graph: the same numbers (test_graph_record.py)
     "evolution.checkpoint_every",    # checkpoints are not result files
+    "evolution.population_every",    # nor are population snapshots
     "postevaluation.",               # read by `taskalloc postevaluate`, from its own overlays too
     "study.",                        # which runs a study holds, not what one run computes
 )
@@ -739,9 +745,33 @@ class Progress:
             self.bar.close()
 
 
+def population_file(folder: RunFolder, generation: int) -> Path:
+    """Return the path of a generation's population snapshot."""
+    return folder / POPULATIONS / f"generation_{generation:05d}.npz"
+
+
+def write_population(folder: RunFolder, told: ToldGeneration) -> None:
+    """Write the whole evaluated population of a told generation, with its scores."""
+    path = population_file(folder, told.number)
+    path.parent.mkdir(exist_ok=True)
+    write_atomic(path, npz_bytes(groups=told.groups, M_bar=told.M_bar, L_bar=told.L_bar,
+                                 F_bar=told.F_bar))
+
+
+def read_population(folder: str | Path, generation: int) -> dict[str, np.ndarray]:
+    """Return a population snapshot {groups, M_bar, L_bar, F_bar}; RunError if absent."""
+    path = population_file(RunFolder(Path(folder)), generation)
+    if not path.exists():
+        raise RunError(f"{path} does not exist: the run kept no population of generation "
+                       f"{generation} (evolution.population_every)")
+    with np.load(path) as data:
+        return {name: data[name] for name in data.files}
+
+
 def run_generations(plan: RunPlan, recorder: Recorder, first: int, progress: bool) -> None:
     """Ask, evaluate, tell and record each remaining generation; checkpoint every k."""
     algorithm, every = plan.algorithm, int(plan.cfg["evolution"]["checkpoint_every"])
+    snapshot_every = int(plan.cfg["evolution"]["population_every"])
     bar = Progress(plan, first, progress)
     with open(plan.folder / TIMINGS, "a", encoding="utf-8") as timings:
         timings.write(f"# {time.strftime('%Y-%m-%dT%H:%M:%S')} from generation {first}\n")
@@ -756,6 +786,8 @@ def run_generations(plan: RunPlan, recorder: Recorder, first: int, progress: boo
                     evaluations=algorithm.evaluations(),
                     archived=generation >= plan.first_archived,
                 )
+                if snapshot_every and told.number % snapshot_every == 0:
+                    write_population(plan.folder, told)
                 if algorithm.generation % every == 0 or algorithm.generation == plan.generations:
                     checkpoint(plan, recorder)
                 seconds = time.perf_counter() - began
