@@ -308,7 +308,7 @@ evolution:
     min: 1
   population_every:
     default: 0
-    description: Keep the whole evaluated population (groups and scores) of every this many generations in the run folder's populations/ (0 = none); about 0.4 MB each at paper settings. Not a result file.
+    description: Keep the whole population (groups and scores; evo-aclonal-multi its survivors) of every this many generations in the run folder's populations/ (0 = none); about 0.4 MB each at paper settings. Not a result file.
     min: 0
   archive_last_generations:
     default: 1000

@@ -131,11 +131,12 @@ def test_execution_keys_are_the_listed_ones_and_new_keys_count():
 
 
 @pytest.mark.parametrize("condition", ["single", "multi"])
-def test_population_snapshots_hold_each_kth_evaluated_population_and_change_no_result(
-        tmp_path, condition):
+def test_population_snapshots_hold_each_kth_population_and_change_no_result(tmp_path, condition):
+    # multi keeps its survivors P(g); with re-evaluated parents all of them scored this generation
+    scored = {"multi_parent_scores": "reevaluate"} if condition == "multi" else {}
     reference = tmp_path / "reference"
-    run_evolution(reference, tiny_config(condition), evaluator=synthetic)
-    snapshots = tiny_config(condition, population_every=2)
+    run_evolution(reference, tiny_config(condition, **scored), evaluator=synthetic)
+    snapshots = tiny_config(condition, population_every=2, **scored)
     with pytest.raises(Crash):  # dies between two checkpoints, after snapshot 4
         run_evolution(tmp_path / "run", snapshots, evaluator=crashing(synthetic, 5))
     run_evolution(tmp_path / "run", snapshots, evaluator=synthetic, resume=True)

@@ -12,9 +12,10 @@ Layout of a run folder (result files are byte-identical between two runs of the 
     checkpoint.npz         algorithm state and log lengths, rewritten atomically every k gens
     timings.log            wall-clock seconds (and robot-steps) per generation (not a result file)
     populations/           with evolution.population_every = k > 0: generation_NNNNN.npz every k
-                           generations, each the whole evaluated population (groups, M_bar,
-                           L_bar, F_bar); not a result file, written atomically, rewritten
-                           identically when a resumed run passes the generation again
+                           generations, the generation's whole population with its scores
+                           (groups, M_bar, L_bar, F_bar: clonal and single the groups evaluated,
+                           multi its survivors P(g)); not a result file, written atomically,
+                           rewritten identically when a resumed run passes the generation again
     .lock                  flock'ed by the process running the folder; holds its pid and host
 
 Every name inside is relative: a folder can be moved or copied elsewhere and resumed there.
@@ -751,7 +752,7 @@ def population_file(folder: RunFolder, generation: int) -> Path:
 
 
 def write_population(folder: RunFolder, told: ToldGeneration) -> None:
-    """Write the whole evaluated population of a told generation, with its scores."""
+    """Write a told generation's population (ToldGeneration.groups) with its scores."""
     path = population_file(folder, told.number)
     path.parent.mkdir(exist_ok=True)
     write_atomic(path, npz_bytes(groups=told.groups, M_bar=told.M_bar, L_bar=told.L_bar,

@@ -1,20 +1,23 @@
-"""Floor readers in the whole population of an evo-aclonal-single run, snapshot by snapshot.
+"""Floor readers in the whole population of a run, snapshot by snapshot.
 
-    python docs/evolvability/screen_19/population_census.py [--every 50] [--per-type 20] \
-        [--lineages lineages.csv] RUN ... > population_census.csv
+    python docs/evolvability/screen_19/population_census.py [--every 50] [--first 0] \
+        [--per-type 20] [--lineages lineages.csv] RUN ... > population_census.csv
 
 Each RUN was evolved with `evolution.population_every` (its `populations/` folder holds the whole
 evaluated population of every k-th generation, with the scores evolution gave it). For every
-`--every`-th snapshot each of its groups is evaluated on the held-out stream (draw 0, per-type
-ABA + per-type BAB t-sequences) and each robot put in a class by its foraging shares in Env A and
-Env B (screen_16/team_series.py: reader, wrong-way reader, chance forager, patroller). In a
-census of 500 robots a chance forager passes for a reader by luck now and then, so every robot
-found reading is tested again, in its own team, on a second held-out draw (1000): it counts as a
-reader when it reads on both.
+`--every`-th snapshot from generation `--first` on (and the last), each of its groups is
+evaluated on the held-out stream (draw 0, per-type ABA + per-type BAB t-sequences) and each
+robot put in a class by its foraging shares in Env A and Env B (screen_16/team_series.py:
+reader, wrong-way reader, chance forager, patroller). In a census of 500 robots a chance
+forager passes for a reader by luck now and then, so every robot found reading the floor
+(either way) is tested again, in its own team, on a second held-out draw (1000): it counts as a
+reader (or a wrong-way reader) when it reads so on both. Any condition: an evo-aclonal-multi
+snapshot holds the generation's survivors P(g) (60 groups, the parents of its offspring).
 
-One row per (run, generation): the robots of each class, the confirmed readers, the groups that
-hold one and the best in-run rank (by F_bar, 1 = the generation's best) among those groups, the
-held-out M_bar of the population (mean), of its best group and of the best group with a reader.
+One row per (run, generation): the robots of each class on draw 0, the confirmed readers and
+wrong-way readers, the groups that hold a reader and the best in-run rank (by F_bar, 1 = the
+generation's best) among them, the held-out M_bar of the population (mean), of its best group
+and of the best group with a reader.
 
 With `--lineages FILE`, one row per confirmed reader: how many genotypes of its generation's
 population lie within 0.2 of it in every gene (its lineage), and the first and last snapshot (of
@@ -39,9 +42,10 @@ from taskalloc_ros.evolution.run import read_population  # noqa: E402
 
 RETEST_DRAW = 1000   # the post-evaluation stream's draw for the confirmation
 LINEAGE = 0.2        # a lineage: every gene within this of the reader's
+READING = ("readers", "wrong_way")
 
-FIELDS = ["run", "generation", "groups", *CLASSES, "confirmed_readers", "groups_with_reader",
-          "best_rank_with_reader", "mean_M_bar", "best_M_bar", "best_M_bar_with_reader"]
+FIELDS = ["run", "generation", "groups", *CLASSES, "confirmed_readers", "confirmed_wrong_way",
+          "groups_with_reader", "best_rank_with_reader", "mean_M_bar", "best_M_bar", "best_M_bar_with_reader"]
 LINEAGE_FIELDS = ["run", "generation", "group", "robot", "in_run_rank", "held_out_M_bar",
                   "lineage_now", "lineage_first", "lineage_last"]
 
@@ -51,18 +55,20 @@ def snapshot_generations(run: Path) -> list[int]:
     return sorted(int(p.stem.split("_")[1]) for p in (run / "populations").glob("generation_*.npz"))
 
 
-def confirmed_readers(groups: np.ndarray, first: list[list[str]], cfg, per_type: int
-                      ) -> set[tuple[int, int]]:
-    """(group, robot) of every robot that reads the floor on draw 0 and again on RETEST_DRAW."""
-    holding = [g for g, classes in enumerate(first) if "readers" in classes]
+def confirmed(groups: np.ndarray, first: list[list[str]], cfg, per_type: int
+              ) -> dict[str, set[tuple[int, int]]]:
+    """{class: (group, robot) of every robot of that class on draw 0 and again on RETEST_DRAW},
+    for the two classes that read the floor (readers and wrong-way readers)."""
+    found: dict[str, set[tuple[int, int]]] = {name: set() for name in READING}
+    holding = [g for g, classes in enumerate(first) if set(READING) & set(classes)]
     if not holding:
-        return set()
+        return found
     again = held_out(groups[holding], cfg, per_type, generation=RETEST_DRAW)
-    found = set()
     for i, g in enumerate(holding):
         second = team_classes(again, i)
-        found |= {(g, r) for r, name in enumerate(first[g])
-                  if name == "readers" and second[r] == "readers"}
+        for r, name in enumerate(first[g]):
+            if name in READING and second[r] == name:
+                found[name].add((g, r))
     return found
 
 
@@ -92,13 +98,15 @@ def census(run: Path, generation: int, cfg, per_type: int, all_generations: list
     groups = population["groups"]
     evaluation = held_out(groups, cfg, per_type)
     classes = [team_classes(evaluation, g) for g in range(len(groups))]
-    readers = confirmed_readers(groups, classes, cfg, per_type)
+    found = confirmed(groups, classes, cfg, per_type)
+    readers = found["readers"]
     ranks = in_run_ranks(population["F_bar"])
     holding = sorted({g for g, _ in readers})
     m_bar = evaluation.M_bar
     row = {"run": run.as_posix(), "generation": generation, "groups": len(groups),
            **{name: sum(c.count(name) for c in classes) for name in CLASSES},
-           "confirmed_readers": len(readers), "groups_with_reader": len(holding),
+           "confirmed_readers": len(readers), "confirmed_wrong_way": len(found["wrong_way"]),
+           "groups_with_reader": len(holding),
            "best_rank_with_reader": min((int(ranks[g]) for g in holding), default=""),
            "mean_M_bar": round(float(np.mean(m_bar)), 4),
            "best_M_bar": round(float(np.max(m_bar)), 4),
@@ -120,6 +128,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--every", type=int, default=50)
+    parser.add_argument("--first", type=int, default=0)
     parser.add_argument("--per-type", type=int, default=20)
     parser.add_argument("--lineages", type=Path)
     args = parser.parse_args()
@@ -132,7 +141,8 @@ def main() -> None:
         if not kept:
             raise SystemExit(f"{run}: no populations/ (evolve with evolution.population_every)")
         for generation in kept:
-            if generation % args.every == 0 or generation == kept[-1]:
+            if generation >= args.first and (generation % args.every == 0
+                                             or generation == kept[-1]):
                 row, lineages = census(run, generation, cfg, args.per_type, kept)
                 out.writerow(row)
                 sys.stdout.flush()
