@@ -39,6 +39,7 @@ from team_series import CLASSES, team_classes  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.evolution.run import read_population  # noqa: E402
+from taskalloc_ros.storage import csv_bytes, write_atomic  # noqa: E402
 
 RETEST_DRAW = 1000   # the post-evaluation stream's draw for the confirmation
 LINEAGE = 0.2        # a lineage: every gene within this of the reader's
@@ -148,10 +149,8 @@ def main() -> None:
                 sys.stdout.flush()
                 lineage_rows += lineages
     if args.lineages:
-        with open(args.lineages, "w", newline="") as handle:
-            writer = csv.DictWriter(handle, LINEAGE_FIELDS)
-            writer.writeheader()
-            writer.writerows(lineage_rows)
+        write_atomic(args.lineages, csv_bytes(LINEAGE_FIELDS,
+                                              [[r[f] for f in LINEAGE_FIELDS] for r in lineage_rows]))
 
 
 if __name__ == "__main__":
