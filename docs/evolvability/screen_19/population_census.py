@@ -81,6 +81,11 @@ def in_run_ranks(F_bar: np.ndarray) -> np.ndarray:
     return ranks
 
 
+def in_lineage(groups: np.ndarray, genotype: np.ndarray) -> np.ndarray:
+    """(G, R) True where a robot's genotype lies within LINEAGE of `genotype` in every gene."""
+    return np.abs(groups - genotype).max(axis=-1) <= LINEAGE
+
+
 @functools.lru_cache(maxsize=None)
 def kept_groups(run: Path, generation: int) -> np.ndarray:
     return read_population(run, generation)["groups"]
@@ -89,7 +94,7 @@ def kept_groups(run: Path, generation: int) -> np.ndarray:
 def lineage_span(run: Path, genotype: np.ndarray, generations: list[int]) -> tuple[int, int]:
     """The first and last kept generation that holds a genotype within LINEAGE of `genotype`."""
     holding = [g for g in generations
-               if (np.abs(kept_groups(run, g) - genotype).max(axis=-1) <= LINEAGE).any()]
+               if in_lineage(kept_groups(run, g), genotype).any()]
     return holding[0], holding[-1]
 
 
@@ -116,7 +121,7 @@ def census(run: Path, generation: int, cfg, per_type: int, all_generations: list
     lineages = []
     for g, r in sorted(readers):
         genotype = groups[g, r]
-        now = int((np.abs(groups - genotype).max(axis=-1) <= LINEAGE).sum())
+        now = int(in_lineage(groups, genotype).sum())
         first, last = lineage_span(run, genotype, all_generations)
         lineages.append({"run": run.as_posix(), "generation": generation, "group": g,
                          "robot": r, "in_run_rank": int(ranks[g]),

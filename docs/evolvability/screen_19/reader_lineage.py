@@ -22,7 +22,7 @@ import numpy as np
 DOCS = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(DOCS / "screen_17"), str(DOCS / "screen_16"), str(DOCS / "screen_19")]
 from held_out import held_out  # noqa: E402
-from population_census import LINEAGE, in_run_ranks, snapshot_generations  # noqa: E402
+from population_census import in_lineage, in_run_ranks, snapshot_generations  # noqa: E402
 from team_series import team_classes  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
@@ -35,7 +35,7 @@ FIELDS = ["generation", "members", "groups", "best_rank", "best_F_bar", "best_M_
 def lineage_row(run: Path, generation: int, reader: np.ndarray, cfg, per_type: int,
                 behaviour: bool) -> dict:
     population = read_population(run, generation)
-    near = np.abs(population["groups"] - reader).max(axis=-1) <= LINEAGE   # (G, R)
+    near = in_lineage(population["groups"], reader)   # (G, R)
     holding = np.flatnonzero(near.any(axis=1))
     ranks = in_run_ranks(population["F_bar"])
     row = {"generation": generation, "members": int(near.sum()), "groups": len(holding),
