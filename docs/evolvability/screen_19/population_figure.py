@@ -57,7 +57,7 @@ def main() -> None:
             bottom.plot([int(row["lineage_first"]), int(row["lineage_last"])], [y, y], "-",
                         color=colour, lw=2)
             bottom.plot([int(row["generation"])], [y], "o", color=colour, ms=3)
-    top.set_ylabel("confirmed readers\nin the population (of 500)")
+    top.set_ylabel("confirmed readers in the population\n(of 500; of 300 for multi)")
     top.legend(fontsize=8)
     middle.set_ylabel("held-out M̄: best group (line),\nbest with a reader (triangles)")
     bottom.set_ylabel("reader lineages\n(first to last kept)")
