@@ -59,6 +59,12 @@ def parent_shares(F_new: np.ndarray, F_population: np.ndarray, entered: np.ndarr
     return shares
 
 
+def group_robot(spec: str) -> tuple[str, np.ndarray, int]:
+    """A GROUP.npy:ROBOT argument: its name ("STEM robot ROBOT"), the group (R, genes), the index."""
+    path, robot = spec.rsplit(":", 1)
+    return f"{Path(path).stem} robot {robot}", np.load(path), int(robot)
+
+
 def replaced(groups: np.ndarray, newcomers: np.ndarray) -> np.ndarray:
     """Every group with each robot r replaced by newcomers[g, r]: (G * R, R, genes)."""
     G, R, _ = groups.shape
@@ -113,10 +119,9 @@ def main() -> None:
     out.writerow(value_row(args.run, args.generation, "a random member of another group",
                            population, control, cfg))
     for spec in args.readers:
-        path, robot = spec.rsplit(":", 1)
-        reader = np.load(path)[int(robot)]
-        out.writerow(value_row(args.run, args.generation, f"{Path(path).stem} robot {robot}",
-                               population, np.broadcast_to(reader, groups.shape), cfg))
+        name, group, robot = group_robot(spec)
+        out.writerow(value_row(args.run, args.generation, name, population,
+                               np.broadcast_to(group[robot], groups.shape), cfg))
         sys.stdout.flush()
 
 

@@ -26,7 +26,7 @@ import numpy as np
 DOCS = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(DOCS / "screen_17"), str(DOCS / "screen_16")]
 from held_out import held_out  # noqa: E402
-from team_series import CLASSES, team_classes  # noqa: E402
+from team_series import CLASSES, robot_class  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.evolution import operators as op  # noqa: E402
@@ -55,11 +55,10 @@ def class_of_robot(groups: np.ndarray, robot: int, cfg, per_type: int):
     """Each group's held-out M_bar, the class of its robot `robot` and that robot's floor gap
     (its foraging share in Env A minus that in Env B)."""
     ev = held_out(groups, cfg, per_type)
-    gaps = []
-    for g in range(len(groups)):
-        b = behaviour(ev, g)
-        gaps.append(b["robot_forages_A"][robot] - b["robot_forages_B"][robot])
-    return ev.M_bar, [team_classes(ev, g)[robot] for g in range(len(groups))], np.array(gaps)
+    shares = [(b["robot_forages_A"][robot], b["robot_forages_B"][robot])
+              for b in (behaviour(ev, g) for g in range(len(groups)))]
+    return (ev.M_bar, [robot_class(a, b) for a, b in shares],
+            np.array([a - b for a, b in shares]))
 
 
 def robot_rows(team: np.ndarray, robot: int, cfg, per_type: int, n: int,

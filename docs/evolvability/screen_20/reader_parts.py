@@ -27,7 +27,7 @@ import numpy as np
 DOCS = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(DOCS / "screen_19"), str(DOCS / "screen_17")]
 from held_out import held_out, scores  # noqa: E402
-from reader_value import value_row  # noqa: E402
+from reader_value import group_robot, value_row  # noqa: E402
 
 from taskalloc_ros.core import ctrnn  # noqa: E402
 from taskalloc_ros.core.config import load_config  # noqa: E402
@@ -55,8 +55,8 @@ FIELDS = ["newcomer", "base", "part", "donor", "forages_A", "forages_B", "team_M
 
 
 def genotype(spec: str) -> tuple[str, np.ndarray]:
-    path, robot = spec.rsplit(":", 1)
-    return f"{Path(path).stem} robot {robot}", np.load(path)[int(robot)]
+    name, group, robot = group_robot(spec)
+    return name, group[robot]
 
 
 def with_part(base: np.ndarray, donor: np.ndarray, part: slice) -> np.ndarray:
@@ -101,12 +101,11 @@ def main() -> None:
                         help="the reader's run config (held-out trials of its run seed)")
     parser.add_argument("--per-type", type=int, default=20)
     args = parser.parse_args()
-    own_path, own_robot = args.own.rsplit(":", 1)
-    own = genotype(args.own)
-    rows = list(candidates(own, [genotype(p) for p in args.partners]))
+    own_name, own_team, own_robot = group_robot(args.own)
+    rows = list(candidates((own_name, own_team[own_robot]), [genotype(p) for p in args.partners]))
     cfg = load_config(args.config)
-    team_cols = own_team_rows(np.load(own_path), int(own_robot), np.stack([r[-1] for r in rows]),
-                              cfg, args.per_type)
+    team_cols = own_team_rows(own_team, own_robot, np.stack([r[-1] for r in rows]), cfg,
+                              args.per_type)
     populations = []
     for spec in args.population:
         run, generation = spec.rsplit(":", 1)
