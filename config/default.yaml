@@ -298,6 +298,10 @@ evolution:
     description: Per-gene probability of a Gaussian offset.
     min: 0.0
     max: 1.0
+  mutation_unit:
+    default: gene
+    description: "[open point] What `mutation_probability` is the probability of. gene = each gene, with that probability, gets an N(0, mutation_sigma) offset (Section 6.1: 'a random Gaussian offset is applied to each real-valued vector component ..., with a probability of 0.04'); genotype = the new genotype, with that probability, gets an offset on every gene (Section 6.2: 'the resulting new genotype is mutated with probability 0.04'), so most children are exact copies or crossovers of their parents. Applies to all three conditions."
+    choices: [gene, genotype]
   mutation_sigma:
     default: 0.1
     description: Standard deviation of the Gaussian mutation offset; genes are clipped to [0, 1].
@@ -430,6 +434,10 @@ graph:
   stop_grace_s:
     default: 5.0
     description: "A node process still running this long after Ctrl-C or SIGTERM (a node that finishes its own work first, the manager: after its clean-up began) prints every thread's stack on stderr and exits (graph/stop_signal.py; the default applies until the node has read its own config, overlays included)."
+    min: 0.1
+  stop_backstop_s:
+    default: 1.0
+    description: "When the stop watch's own thread cannot run at the end of graph.stop_grace_s (the main thread holds Python's GIL inside rclpy's C++; seen once, in destroy_node under Fast DDS), faulthandler's watchdog, a thread that needs no GIL, prints every thread's stack and exits with code 1 this long after the grace (graph/stop_signal.py)."
     min: 0.1
   executor:
     default: events

@@ -24,6 +24,7 @@ evolution:
   crossover_probability: 0.3
   mutation_probability: 0.04
   mutation_sigma: 0.1
+  mutation_unit: gene              # each gene with p (6.1); 6.2's 'the new genotype is mutated with probability 0.04' is the other reading
   archive_last_generations: 1000
   archive_best_groups: 5
 study:

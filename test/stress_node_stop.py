@@ -6,9 +6,9 @@ Not collected by pytest (a measurement, a few minutes). Each iteration starts fi
 rule_based_controller processes, sends each SIGINT after a random delay in
 [earliest, latest] s (the window of their imports and rclpy start on 2 cores), and waits 15 s
 for them; one still running is sent SIGABRT (faulthandler prints its stack on stderr) and
-counted as deaf; one whose stderr says it needed graph.stop_grace_s's last resort is counted
-apart. It found the Ctrl-C an extension module swallows during a node's imports
-(taskalloc_ros.graph.stop_signal).
+counted as deaf; one whose stderr says it needed graph.stop_grace_s's last resort (or its
+backstop, graph.stop_backstop_s) is counted apart. It found the Ctrl-C an extension module
+swallows during a node's imports (taskalloc_ros.graph.stop_signal).
 """
 import argparse
 import random
@@ -17,6 +17,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
+from taskalloc_ros.graph.stop_signal import needed_last_resort
 
 
 def one_iteration(delay, log_dir, iteration):
@@ -35,7 +37,7 @@ def one_iteration(delay, log_dir, iteration):
             deaf += 1
             p.send_signal(signal.SIGABRT)
             p.wait()
-    graced = sum("after the stop signal" in open(f"{log_dir}/iteration{iteration}_robot{r}.txt").read()
+    graced = sum(needed_last_resort(open(f"{log_dir}/iteration{iteration}_robot{r}.txt").read())
                  for r in range(5))
     return deaf, graced
 

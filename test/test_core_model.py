@@ -555,6 +555,34 @@ def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same
     assert sigmoid(800.0) == 1.0 and 0.0 < sigmoid(-800.0) < 1e-300 and sigmoid(0.0) == 0.5
 
 
+def test_sigmoid_rows_gives_sigmoids_bits_interpreted_and_compiled():
+    # The engine's σ over rows of lanes (three passes, k kept a float, its bits by a bit cast)
+    # must give `sigmoid`'s bits on every element, in the interpreted core and compiled,
+    # including the clamp at ±700, beyond it, and the arguments where k changes sign.
+    from numba import njit
+
+    from taskalloc_ros.core.logistic import sigmoid, sigmoid_rows
+
+    rng = np.random.default_rng(6)
+    xs = np.concatenate([rng.uniform(-760.0, 760.0, 4000), rng.normal(0.0, 6.0, 4000),
+                         [0.0, -0.0, 1e-300, -1e-300, 700.0, -700.0, 701.0, -701.0, 1e308,
+                          -1e308, 36.8, -36.8, 0.0054, -0.0054]])
+    xs = np.resize(xs, (len(xs) // 40 + 1, 40))
+    expected = np.vectorize(lambda x: sigmoid(float(x)))(xs)
+
+    @njit
+    def compiled(block, work):
+        sigmoid_rows(block, 0, block.shape[0], work, 1)
+
+    block, work = xs.copy(), np.zeros((3, 40))
+    compiled(block, work)
+    assert np.array_equal(block.view(np.int64), expected.view(np.int64))
+    few = xs[:3, :7].copy()      # the interpreted core: rows 1-2 only, the others untouched
+    sigmoid_rows(few, 1, 3, np.zeros((2, 7)), 0)
+    assert np.array_equal(few[0], xs[0, :7])
+    assert np.array_equal(few[1:].view(np.int64), expected[1:3, :7].view(np.int64))
+
+
 @pytest.mark.parametrize("genes, reason", [
     (np.full(102, 0.5), "103"),
     (np.r_[np.full(102, 0.5), np.nan], "finite"),

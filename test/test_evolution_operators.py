@@ -55,6 +55,31 @@ def test_gaussian_mutation_clips_genes_to_the_unit_interval():
     assert np.mean((mutated == 0.0) | (mutated == 1.0)) > 0.8
 
 
+def test_genotype_mutation_moves_every_gene_of_a_genotype_with_its_probability():
+    generator = rng(7)
+    parents = np.full((4000, 103), 0.5)
+    mutated = np.stack([op.genotype_mutation(p, generator, probability=0.04, sigma=0.1)
+                        for p in parents])
+    changed = mutated != 0.5
+    hit = changed.any(axis=1)
+    assert hit.mean() == pytest.approx(0.04, abs=0.01)
+    assert changed[hit].all(), "a mutated genotype has every gene moved"
+    assert (mutated - 0.5)[hit].std() == pytest.approx(0.1, rel=0.05)
+    assert np.array_equal(op.genotype_mutation(parents[0], generator, probability=0.0, sigma=0.1),
+                          parents[0])
+
+
+def test_reproduce_uses_the_named_mutation_unit_and_refuses_an_unknown_one():
+    parent = np.full(103, 0.5)
+    genes_hit = [int(np.sum(op.reproduce(parent, None, rng(seed), crossover_probability=0.0,
+                                         mutation_probability=0.5, mutation_sigma=0.1,
+                                         mutation_unit="genotype") != 0.5)) for seed in range(40)]
+    assert set(genes_hit) == {0, 103}
+    with pytest.raises(ValueError, match="unknown mutation unit 'allele'"):
+        op.reproduce(parent, None, rng(), crossover_probability=0.0, mutation_probability=0.5,
+                     mutation_sigma=0.1, mutation_unit="allele")
+
+
 def test_reproduce_copies_the_first_parent_without_crossover_and_picks_no_second_parent():
     parent = rng(5).random(103)
 
@@ -62,7 +87,7 @@ def test_reproduce_copies_the_first_parent_without_crossover_and_picks_no_second
         raise AssertionError("second parent selected although crossover did not happen")
 
     child = op.reproduce(parent, second_parent, rng(), crossover_probability=0.0,
-                         mutation_probability=0.0, mutation_sigma=0.1)
+                         mutation_probability=0.0, mutation_sigma=0.1, mutation_unit="gene")
     assert np.array_equal(child, parent) and child is not parent
 
 
@@ -75,7 +100,7 @@ def test_reproduce_crosses_over_with_its_probability():
 
     for _ in range(4000):
         op.reproduce(np.zeros(103), second_parent, generator, crossover_probability=0.3,
-                     mutation_probability=0.0, mutation_sigma=0.1)
+                     mutation_probability=0.0, mutation_sigma=0.1, mutation_unit="gene")
     assert len(picked) / 4000 == pytest.approx(0.3, abs=0.025)
 
 

@@ -317,7 +317,7 @@ print("RC", mod.main([]), "BUILT", len(built))
     assert "FLAG True" in r.stdout and "RC 0 BUILT 0" in r.stdout, r.stdout + r.stderr
 
 
-def _stuck_node_after_ctrl_c(code, started, grace):
+def _stuck_node_after_ctrl_c(code, started, grace, *, code_is=0, says=None, stack="<lambda>"):
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     lines = []
@@ -327,11 +327,15 @@ def _stuck_node_after_ctrl_c(code, started, grace):
             break
     start = time.monotonic()
     p.send_signal(signal.SIGINT)
-    rest = p.communicate(timeout=grace + 30)[1]
+    try:
+        rest = p.communicate(timeout=grace + 30)[1]
+    finally:
+        p.kill()                   # a node that outlived the test must not outlive it further
     took = time.monotonic() - start
-    assert p.returncode == 0, "".join(lines) + rest
-    assert f"still running {grace:g} s after the stop signal" in rest, "".join(lines) + rest
-    assert "<lambda>" in rest and took >= grace            # its stack, printed after the grace
+    says = says or f"still running {grace:g} s after the stop signal"
+    assert p.returncode == code_is, "".join(lines) + rest
+    assert says in rest, "".join(lines) + rest
+    assert stack in rest and took >= grace                 # its stack, printed after the grace
 
 
 def test_a_node_stuck_after_ctrl_c_exits_after_the_grace_period_with_its_stacks():
@@ -346,6 +350,27 @@ mod.main([])
 """
     _stuck_node_after_ctrl_c(code, "rule_based_controller started",
                              load_config()["graph"]["stop_grace_s"])
+
+
+def test_a_node_whose_clean_up_holds_the_gil_is_ended_by_the_backstop():
+    # CI, full suite: a controller hung in rclpy's destroy_node after Ctrl-C, holding the GIL,
+    # so the stop watch's Python thread could not wake from its sleep. Here the clean-up holds
+    # the GIL by hand (libc's sleep through ctypes.PyDLL, which keeps it); faulthandler's
+    # watchdog must still end the process, graph.stop_backstop_s after the grace, code 1.
+    code = """
+import ctypes
+from rclpy.node import Node
+def destroy_holding_the_gil(self):
+    while True:
+        ctypes.PyDLL(None).sleep(120)
+Node.destroy_node = destroy_holding_the_gil
+import taskalloc_ros.nodes.rule_based_controller as mod
+mod.main([])
+"""
+    graph = load_config()["graph"]
+    wait = graph["stop_grace_s"] + graph["stop_backstop_s"]
+    _stuck_node_after_ctrl_c(code, "rule_based_controller started", wait, code_is=1,
+                             says="Timeout (", stack="destroy_holding_the_gil")
 
 
 def test_a_nodes_config_overlay_sets_its_stop_grace(tmp_path):

@@ -19,6 +19,7 @@ from taskalloc_ros.core.randomness import STREAM_DEMO  # noqa: E402
 from taskalloc_ros.graph.contract import contract_topics  # noqa: E402
 from taskalloc_ros.graph.launcher import ProcessGraph, graph_specs, write_config  # noqa: E402
 from taskalloc_ros.graph.rules import RuleBasedController  # noqa: E402
+from taskalloc_ros.graph.stop_signal import needed_last_resort  # noqa: E402
 
 TASKALLOC = [sys.executable, "-m", "taskalloc_ros.cli"]
 
@@ -168,10 +169,11 @@ def test_external_controllers_plug_in_with_taskalloc_launch_and_score_as_the_cor
         deaf = [r for r, p in enumerate(mine) if not stopped_within(p, 10)]
     assert not deaf, (f"controllers of robots {deaf} still ran 10 s after Ctrl-C (stack from "
                       "SIGABRT):\n" + "\n".join(logs[r].read_text()[-3000:] for r in deaf))
-    for r, log in enumerate(logs):   # stopped by graph.stop_grace_s's last resort: say where
-        if "after the stop signal" in log.read_text():
-            warnings.warn(f"robot {r}'s controller needed the stop grace:\n"
-                          f"{log.read_text()[-3000:]}", stacklevel=1)
+    for r, log in enumerate(logs):   # stopped by stop_signal's last resorts: say where
+        text = log.read_text()
+        if needed_last_resort(text):
+            warnings.warn(f"robot {r}'s controller needed the stop grace:\n{text[-3000:]}",
+                          stacklevel=1)
     assert launch.returncode == 0, err
     cfg = load_config(overlay)
     ref = evaluate_controllers([[RuleBasedController(r) for r in range(5)]], cfg, run_seed=3,

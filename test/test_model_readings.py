@@ -255,6 +255,30 @@ def test_multi_breeds_with_the_same_team_formations():
     assert not np.array_equal(offspring_places("recomposed"), places)
 
 
+# --- evolution.mutation_unit -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("condition", ["clonal", "single"])
+def test_mutation_unit_genotype_leaves_most_children_exact_copies(condition):
+    """Without crossover every bred genotype is a parent's copy, mutated: by the per-gene
+    reading nearly every one moves a few genes; by the per-genotype one about 1 in 25 moves
+    them all."""
+    def moved_genes(unit):
+        algorithm = make_algorithm(load_config(overrides={"evolution": {
+            "condition": condition, "seed": 4, "mutation_unit": unit,
+            "crossover_probability": 0.0}}))
+        groups = algorithm.ask()
+        parents, n = groups.reshape(-1, 103), len(groups)
+        algorithm.tell(np.linspace(0.0, 7.0, n), np.zeros(n))
+        children = algorithm.ask()[1:].reshape(-1, 103)
+        nearest = np.abs(children[:, None, :] - parents[None, :, :]).sum(axis=2).argmin(axis=1)
+        return (children != parents[nearest]).sum(axis=1)
+
+    gene, genotype = moved_genes("gene"), moved_genes("genotype")
+    assert np.mean(gene > 0) > 0.9 and np.median(gene[gene > 0]) < 10
+    assert np.mean(genotype > 0) < 0.1 and set(np.unique(genotype)) <= {0, 103}
+
+
 def test_model_from_config_carries_the_readings():
     model = Model.from_config(load_config(overrides={
         "trial": {"frozen_robot_scores": "until_frozen"},

@@ -45,7 +45,8 @@ RATE_AT_0, RATE_AT_1 = 108, 109
 N_DECODED = 110
 N_STATE = 2 * N_INTER  # rows: potentials y, then the firing rates sigma(y + beta) they give
 N_RATES = N_SENSOR_NEURONS + N_INTER  # the firing rates that feed the inter-neurons
-N_SCRATCH = N_RATES + N_MOTOR  # rows: those rates, then the motor neurons' inputs
+SIGMOID_WORK = N_RATES + N_MOTOR  # two rows that sigmoid_rows works in
+N_SCRATCH = SIGMOID_WORK + 2  # rows: those rates, the motor neurons' inputs, sigmoid's work
 
 
 def check_genotype(genes, name: str = "genotype") -> np.ndarray:
@@ -123,7 +124,7 @@ def sensor_neurons(phys, raw, table, counts, scratch):
             continue
         for lane in range(lanes):
             scratch[j, lane] = phys[GAIN, lane] * scratch[j, lane] + phys[BETA_I, lane]
-        sigmoid_rows(scratch, j, j + 1)
+        sigmoid_rows(scratch, j, j + 1, scratch, SIGMOID_WORK)
 
 
 @jitable_arrays
@@ -141,7 +142,7 @@ def inter_neurons(phys, state, scratch):
             potential = state[i, lane] + phys[103 + i, lane] * (net - state[i, lane])
             state[i, lane] = potential
             state[N_INTER + i, lane] = potential + phys[96 + i, lane]
-    sigmoid_rows(state, N_INTER, N_STATE)
+    sigmoid_rows(state, N_INTER, N_STATE, scratch, SIGMOID_WORK)
 
 
 @jitable_arrays
@@ -154,7 +155,7 @@ def motor_neurons(phys, state, scratch, wheels):
             for j in range(N_INTER):
                 total += phys[80 + j * N_MOTOR + m, lane] * state[N_INTER + j, lane]
             scratch[N_RATES + m, lane] = total + phys[BETA_O, lane]
-    sigmoid_rows(scratch, N_RATES, N_SCRATCH)
+    sigmoid_rows(scratch, N_RATES, SIGMOID_WORK, scratch, SIGMOID_WORK)
     for m in range(N_MOTOR):
         for lane in range(lanes):
             wheels[lane, m] = 2.0 * scratch[N_RATES + m, lane] - 1.0

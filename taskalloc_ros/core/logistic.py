@@ -16,14 +16,26 @@ of the exact exponential (`test_core_model` checks it against a 100-digit refere
 
 Arguments of sigma are clamped to [-700, 700]: beyond +37 sigma is 1.0 to double precision
 anyway, and below -700 it is under 1e-304.
+
+`sigmoid_rows`, the engine's σ over rows of lanes, computes the same numbers in three passes
+over each row, so that the compiler can vectorise two of them on a CPU without AVX-512: k stays
+a float (`np.floor`; turning a double into an integer has no vector instruction on AVX2), its
+integer bits come from adding 1.5 * 2^52 (the "shifter": the sum's low bits are k, read by a
+bit cast), 2^(k >> 6) is built in the double's exponent field, and only the 2^(j/64) table's
+load runs alone, in a pass of its own (a gather the cost model would not vectorise, and which
+kept the whole loop scalar).
 """
 
 from __future__ import annotations
 
 import math
+import struct
 from decimal import Decimal, localcontext
 
 import numpy as np
+from llvmlite import ir
+from numba.core import types
+from numba.extending import intrinsic, overload
 
 from .jit import jitable, jitable_arrays
 
@@ -72,9 +84,70 @@ def sigmoid(x):
     return 1.0 / (1.0 + exponential(-x))
 
 
+def float_bits(x) -> int:
+    """Return the IEEE bits of the double x as a signed 64-bit integer (a bit cast)."""
+    return struct.unpack("<q", struct.pack("<d", x))[0]
+
+
+def bits_float(bits) -> float:
+    """Return the double whose IEEE bits are the signed 64-bit integer bits (a bit cast)."""
+    return struct.unpack("<d", struct.pack("<q", bits))[0]
+
+
+@intrinsic
+def _bitcast_to_int(typingctx, x):
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+    return types.int64(types.float64), codegen
+
+
+@intrinsic
+def _bitcast_to_float(typingctx, bits):
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+    return types.float64(types.int64), codegen
+
+
+@overload(float_bits, inline="always")
+def _float_bits_compiled(x):
+    return lambda x: _bitcast_to_int(x)
+
+
+@overload(bits_float, inline="always")
+def _bits_float_compiled(bits):
+    return lambda bits: _bitcast_to_float(bits)
+
+
+# k + SHIFT_K (>= 0 on the clamped domain, a multiple of the table's size) in the low bits of
+# k + SHIFTER, whose bits are SHIFTER_BITS + k + SHIFT_K (|k| < 2^51: the sum is exact).
+SHIFT_K = -POW2_MIN_EXPONENT * TABLE_SIZE
+SHIFTER_BITS = float_bits(1.5 * 2.0 ** 52)
+SHIFTER = 1.5 * 2.0 ** 52 + SHIFT_K
+EXPONENT_BIAS = 1023
+
+
 @jitable_arrays
-def sigmoid_rows(block, first, last):
-    """Replace rows first..last-1 of a 2-D array by their sigmoids (one loop over each row)."""
+def sigmoid_rows(block, first, last, work, work_row):
+    """Replace rows first..last-1 of a 2-D array by their sigmoids, using two rows of work.
+
+    The same bits as `sigmoid` on every element, in three passes over each row (see the
+    module's docstring): e^r - 1 and k, the table's 2^(j/64), then the product and σ.
+    work[work_row] holds k, work[work_row + 1] the table's values.
+    """
+    lanes = block.shape[1]
     for row in range(first, last):
-        for lane in range(block.shape[1]):
-            block[row, lane] = sigmoid(block[row, lane])
+        for lane in range(lanes):
+            x = -min(max(block[row, lane], -SIGMOID_CLAMP), SIGMOID_CLAMP)
+            k = np.floor(x * INV_STEP + 0.5)
+            r = (x - k * STEP_HI) - k * STEP_LO
+            block[row, lane] = r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0
+                                                                         + r * (1.0 / 120.0)))))
+            work[work_row, lane] = k
+        for lane in range(lanes):
+            work[work_row + 1, lane] = POW2_FRACTIONS[int(work[work_row, lane]) & (TABLE_SIZE - 1)]
+        for lane in range(lanes):
+            shifted = float_bits(work[work_row, lane] + SHIFTER) - SHIFTER_BITS  # k + SHIFT_K
+            power = bits_float(((shifted >> TABLE_BITS) + POW2_MIN_EXPONENT + EXPONENT_BIAS)
+                               << 52)                                           # 2^(k >> 6)
+            scale = work[work_row + 1, lane]
+            block[row, lane] = 1.0 / (1.0 + (scale + scale * block[row, lane]) * power)

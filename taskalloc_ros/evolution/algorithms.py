@@ -51,6 +51,7 @@ class Variation:
     crossover_probability: float
     mutation_probability: float
     mutation_sigma: float
+    mutation_unit: str
 
     @classmethod
     def from_config(cls, evolution: Mapping) -> "Variation":
@@ -59,6 +60,13 @@ class Variation:
             crossover_probability=evolution["crossover_probability"],
             mutation_probability=evolution["mutation_probability"],
             mutation_sigma=evolution["mutation_sigma"],
+            mutation_unit=evolution["mutation_unit"],
+        )
+
+    def mutant(self, genotype: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """Return genotype mutated by the configured operator (no crossover)."""
+        return op.mutation(self.mutation_unit)(
+            genotype, rng, probability=self.mutation_probability, sigma=self.mutation_sigma
         )
 
     def child(self, parent_a: np.ndarray, pick_parent_b, rng: np.random.Generator) -> np.ndarray:
@@ -70,6 +78,7 @@ class Variation:
             crossover_probability=self.crossover_probability,
             mutation_probability=self.mutation_probability,
             mutation_sigma=self.mutation_sigma,
+            mutation_unit=self.mutation_unit,
         )
 
 

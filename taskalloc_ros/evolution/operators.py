@@ -41,6 +41,31 @@ def gaussian_mutation(
     return np.clip(genotype + np.where(mutate, offsets, 0.0), GENE_MIN, GENE_MAX)
 
 
+def genotype_mutation(
+    genotype: np.ndarray, rng: np.random.Generator, *, probability: float, sigma: float
+) -> np.ndarray:
+    """Return a copy that, with `probability`, gets an N(0, sigma) offset on every gene; clip.
+
+    The other reading of Section 6.2's "the resulting new genotype is mutated with probability
+    0.04": the genotype, not each gene, is mutated with that probability. One uniform draw,
+    then (only when it mutates) one normal draw per gene.
+    """
+    if rng.random() >= probability:
+        return genotype.copy()
+    return np.clip(genotype + rng.normal(0.0, sigma, genotype.shape), GENE_MIN, GENE_MAX)
+
+
+MUTATIONS = {"gene": gaussian_mutation, "genotype": genotype_mutation}
+
+
+def mutation(unit: str):
+    """Return the mutation operator of `unit` (gene: each gene with p; genotype: all or none)."""
+    try:
+        return MUTATIONS[unit]
+    except KeyError:
+        raise ValueError(f"unknown mutation unit {unit!r} (known: {sorted(MUTATIONS)})")
+
+
 def reproduce(
     parent_a: np.ndarray,
     pick_parent_b,
@@ -49,17 +74,18 @@ def reproduce(
     crossover_probability: float,
     mutation_probability: float,
     mutation_sigma: float,
+    mutation_unit: str,
 ) -> np.ndarray:
     """Return one new genotype: crossover with p (else a copy of parent_a), then mutation.
 
     `pick_parent_b()` is called only when crossover happens, so the second parent is selected
-    (and costs random draws) only then.
+    (and costs random draws) only then. `mutation_unit` names the operator (`mutation`).
     """
     if rng.random() < crossover_probability:
         child = one_point_crossover(parent_a, pick_parent_b(), rng)
     else:
         child = parent_a.copy()
-    return gaussian_mutation(
+    return mutation(mutation_unit)(
         child, rng, probability=mutation_probability, sigma=mutation_sigma
     )
 

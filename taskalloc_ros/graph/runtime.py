@@ -76,7 +76,8 @@ def run_node(node_factory, args=None) -> int:
     try:
         if stopping():
             return 0
-        watch(float(load_config()["graph"]["stop_grace_s"]),
+        graph = load_config()["graph"]
+        watch(graph["stop_grace_s"], graph["stop_backstop_s"],
               from_signal=not hasattr(node_factory, "run"))
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         if stopping():
@@ -162,10 +163,11 @@ def declare(node, name: str, default, description: str, *, low=None, high=None,
 def declare_config(node):
     """Declare the `config` parameter (overlay files over default.yaml) and return the Config.
 
-    The overlays' graph.stop_grace_s replaces the default one that run_node's watch began with.
+    The overlays' graph.stop_grace_s and stop_backstop_s replace the defaults that run_node's
+    watch began with.
     """
     paths = declare(node, "config", [], "Config overlays, applied in order over default.yaml.",
                     array_of="string")
     cfg = load_config(*[p for p in paths if p])
-    set_grace(cfg["graph"]["stop_grace_s"])
+    set_grace(cfg["graph"]["stop_grace_s"], cfg["graph"]["stop_backstop_s"])
     return cfg

@@ -65,6 +65,13 @@ def group_robot(spec: str) -> tuple[str, np.ndarray, int]:
     return f"{Path(path).stem} robot {robot}", np.load(path), int(robot)
 
 
+def population_at(spec: str) -> tuple[Path, int, dict]:
+    """A RUN:GENERATION argument: the run folder, the generation and its kept population
+    (`read_population`: groups and scores)."""
+    run, generation = spec.rsplit(":", 1)
+    return Path(run), int(generation), read_population(Path(run), int(generation))
+
+
 def replaced(groups: np.ndarray, newcomers: np.ndarray) -> np.ndarray:
     """Every group with each robot r replaced by newcomers[g, r]: (G * R, R, genes)."""
     G, R, _ = groups.shape

@@ -5,7 +5,7 @@
 
 For every robot of GROUP.npy (a team, (R, 103)), `--children` new genotypes are made from it
 with the run's own operators and rates (`evolution.mutation_probability`, `mutation_sigma`,
-`crossover_probability`): by mutation alone, and, with `--population`, as Section 6.2 makes
+`mutation_unit`, `crossover_probability`): by mutation alone, and, with `--population`, as Section 6.2 makes
 them, one-point crossover (with the configured probability) with a random member of a random
 group of that kept population, then mutation. Each child takes its parent's place in the team,
 and the team is tested on the held-out trials (as screen_16's classes are: reader, wrong-way
@@ -24,13 +24,13 @@ from pathlib import Path
 import numpy as np
 
 DOCS = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(DOCS / "screen_17"), str(DOCS / "screen_16")]
+sys.path[:0] = [str(DOCS / "screen_19"), str(DOCS / "screen_17"), str(DOCS / "screen_16")]
 from held_out import held_out  # noqa: E402
+from reader_value import population_at  # noqa: E402
 from team_series import CLASSES, robot_class  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
-from taskalloc_ros.evolution import operators as op  # noqa: E402
-from taskalloc_ros.evolution.run import read_population  # noqa: E402
+from taskalloc_ros.evolution.algorithms import Variation  # noqa: E402
 from taskalloc_ros.postevaluation.evolvability import behaviour  # noqa: E402
 
 FIELDS = ["robot", "children_by", "parent_class", "parent_team_M_bar", "children",
@@ -41,14 +41,11 @@ FIELDS = ["robot", "children_by", "parent_class", "parent_team_M_bar", "children
 def children(parent: np.ndarray, n: int, evolution, rng, partners: np.ndarray | None):
     """n children of parent: mutation alone (partners None), or crossover with a random
     partner genotype with the configured probability, then mutation (Section 6.2)."""
-    rates = {"mutation_probability": float(evolution["mutation_probability"]),
-             "mutation_sigma": float(evolution["mutation_sigma"])}
+    variation = Variation.from_config(evolution)
     if partners is None:
-        return np.stack([op.gaussian_mutation(parent, rng, probability=rates["mutation_probability"],
-                                              sigma=rates["mutation_sigma"]) for _ in range(n)])
-    return np.stack([op.reproduce(parent, lambda: partners[rng.integers(len(partners))], rng,
-                                  crossover_probability=float(evolution["crossover_probability"]),
-                                  **rates) for _ in range(n)])
+        return np.stack([variation.mutant(parent, rng) for _ in range(n)])
+    return np.stack([variation.child(parent, lambda: partners[rng.integers(len(partners))], rng)
+                     for _ in range(n)])
 
 
 def class_of_robot(groups: np.ndarray, robot: int, cfg, per_type: int):
@@ -93,9 +90,9 @@ def main() -> None:
     team = np.load(args.group)
     ways = [("mutation", None)]
     if args.population:
-        run, generation = args.population.rsplit(":", 1)
-        members = read_population(Path(run), int(generation))["groups"]
-        ways.append((f"crossover with {Path(run).name} {generation}, mutation",
+        run, generation, population = population_at(args.population)
+        members = population["groups"]
+        ways.append((f"crossover with {run.name} {generation}, mutation",
                      members.reshape(-1, members.shape[-1])))
     out = csv.DictWriter(sys.stdout, FIELDS)
     out.writeheader()

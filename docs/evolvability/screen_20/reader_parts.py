@@ -27,11 +27,10 @@ import numpy as np
 DOCS = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(DOCS / "screen_19"), str(DOCS / "screen_17")]
 from held_out import held_out, scores  # noqa: E402
-from reader_value import group_robot, value_row  # noqa: E402
+from reader_value import group_robot, population_at, value_row  # noqa: E402
 
 from taskalloc_ros.core import ctrnn  # noqa: E402
 from taskalloc_ros.core.config import load_config  # noqa: E402
-from taskalloc_ros.evolution.run import read_population  # noqa: E402
 from taskalloc_ros.postevaluation.evolvability import behaviour  # noqa: E402
 
 # Sensor-neuron rows of the (16, 5) input matrix, in `sensors.sensor_neurons`' default order:
@@ -108,9 +107,8 @@ def main() -> None:
                               args.per_type)
     populations = []
     for spec in args.population:
-        run, generation = spec.rsplit(":", 1)
-        populations.append((Path(run), int(generation), read_population(Path(run), int(generation)),
-                            load_config(Path(run) / "config.yaml")))
+        run, generation, population = population_at(spec)
+        populations.append((run, generation, population, load_config(run / "config.yaml")))
     pop_fields = [f"{kind}_{run.name}_{gen}" for run, gen, _, _ in populations
                   for kind in ("parent_share", "delta_F_bar")]
     out = csv.DictWriter(sys.stdout, FIELDS + pop_fields)

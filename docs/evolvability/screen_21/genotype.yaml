@@ -1,0 +1,2 @@
+evolution:
+  mutation_unit: genotype
