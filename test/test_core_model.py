@@ -556,12 +556,13 @@ def test_the_exponential_behind_sigma_is_within_one_ulp_and_compiles_to_the_same
 
 
 def test_sigmoid_rows_gives_sigmoids_bits_interpreted_and_compiled():
-    # The engine's σ over rows of lanes (three passes, k kept a float, its bits by a bit cast)
-    # must give `sigmoid`'s bits on every element, in the interpreted core and compiled,
-    # including the clamp at ±700, beyond it, and the arguments where k changes sign.
+    # The engine's σ over rows of lanes (compiled: three passes, k kept a float, its bits by a
+    # bit cast) must give `sigmoid`'s bits on every element, compiled and interpreted (where
+    # the three passes, run by hand, must agree too), including the clamp at ±700, beyond it,
+    # and the arguments where k changes sign.
     from numba import njit
 
-    from taskalloc_ros.core.logistic import sigmoid, sigmoid_rows
+    from taskalloc_ros.core.logistic import sigmoid, sigmoid_rows, sigmoid_rows_in_passes
 
     rng = np.random.default_rng(6)
     xs = np.concatenate([rng.uniform(-760.0, 760.0, 4000), rng.normal(0.0, 6.0, 4000),
@@ -577,10 +578,14 @@ def test_sigmoid_rows_gives_sigmoids_bits_interpreted_and_compiled():
     block, work = xs.copy(), np.zeros((3, 40))
     compiled(block, work)
     assert np.array_equal(block.view(np.int64), expected.view(np.int64))
-    few = xs[:3, :7].copy()      # the interpreted core: rows 1-2 only, the others untouched
-    sigmoid_rows(few, 1, 3, np.zeros((2, 7)), 0)
-    assert np.array_equal(few[0], xs[0, :7])
-    assert np.array_equal(few[1:].view(np.int64), expected[1:3, :7].view(np.int64))
+    for rows in (sigmoid_rows, sigmoid_rows_in_passes):   # interpreted: rows 1-2 only
+        few = xs[:3, :7].copy()
+        rows(few, 1, 3, np.zeros((2, 7)), 0)
+        assert np.array_equal(few[0], xs[0, :7])
+        assert np.array_equal(few[1:].view(np.int64), expected[1:3, :7].view(np.int64))
+    passes = xs.copy()
+    sigmoid_rows_in_passes(passes, 0, len(xs), np.zeros((2, 40)), 0)
+    assert np.array_equal(passes.view(np.int64), expected.view(np.int64))
 
 
 @pytest.mark.parametrize("genes, reason", [

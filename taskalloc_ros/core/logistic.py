@@ -17,13 +17,14 @@ of the exact exponential (`test_core_model` checks it against a 100-digit refere
 Arguments of sigma are clamped to [-700, 700]: beyond +37 sigma is 1.0 to double precision
 anyway, and below -700 it is under 1e-304.
 
-`sigmoid_rows`, the engine's σ over rows of lanes, computes the same numbers in three passes
-over each row, so that the compiler can vectorise two of them on a CPU without AVX-512: k stays
-a float (`np.floor`; turning a double into an integer has no vector instruction on AVX2), its
-integer bits come from adding 1.5 * 2^52 (the "shifter": the sum's low bits are k, read by a
-bit cast), 2^(k >> 6) is built in the double's exponent field, and only the 2^(j/64) table's
-load runs alone, in a pass of its own (a gather the cost model would not vectorise, and which
-kept the whole loop scalar).
+`sigmoid_rows`, σ over rows of lanes, calls `sigmoid` on each element in the interpreted core;
+compiled, it is `sigmoid_rows_in_passes`, the same numbers in three passes over each row, so
+that the compiler can vectorise two of them on a CPU without AVX-512: k stays a float
+(`np.floor`; turning a double into an integer has no vector instruction on AVX2), its integer
+bits come from adding 1.5 * 2^52 (the "shifter": the sum's low bits are k, read by a bit cast),
+2^(k >> 6) is built in the double's exponent field, and only the 2^(j/64) table's load runs
+alone, in a pass of its own (a gather the cost model would not vectorise, and which kept the
+whole loop scalar).
 """
 
 from __future__ import annotations
@@ -62,14 +63,20 @@ POW2_MIN_EXPONENT = -1012
 POW2 = np.array([math.ldexp(1.0, e) for e in range(POW2_MIN_EXPONENT, 1012)])
 
 
+@jitable_arrays
+def reduced_exponential_minus_1(x, k):
+    """Return e^r - 1 for r = x - k ln(2)/64, k = round(64 x / ln 2) (an int or a whole float)."""
+    r = (x - k * STEP_HI) - k * STEP_LO
+    return r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))))
+
+
 @jitable
 def exponential(x):
     """Return e^x for |x| <= 700 (within 1 ulp), from table, polynomial and exact scaling."""
     k = math.floor(x * INV_STEP + 0.5)
-    r = (x - k * STEP_HI) - k * STEP_LO
-    e_r_minus_1 = r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))))
     scale = POW2_FRACTIONS[k & (TABLE_SIZE - 1)]
-    return (scale + scale * e_r_minus_1) * POW2[(k >> TABLE_BITS) - POW2_MIN_EXPONENT]
+    return ((scale + scale * reduced_exponential_minus_1(x, k))
+            * POW2[(k >> TABLE_BITS) - POW2_MIN_EXPONENT])
 
 
 def power_of_ten(x: float) -> float:
@@ -126,22 +133,30 @@ SHIFTER = 1.5 * 2.0 ** 52 + SHIFT_K
 EXPONENT_BIAS = 1023
 
 
-@jitable_arrays
 def sigmoid_rows(block, first, last, work, work_row):
-    """Replace rows first..last-1 of a 2-D array by their sigmoids, using two rows of work.
+    """Replace rows first..last-1 of a 2-D array by their sigmoids.
 
-    The same bits as `sigmoid` on every element, in three passes over each row (see the
-    module's docstring): e^r - 1 and k, the table's 2^(j/64), then the product and σ.
-    work[work_row] holds k, work[work_row + 1] the table's values.
+    The interpreted core calls `sigmoid` on each element; compiled code runs
+    `sigmoid_rows_in_passes` instead (the same bits, in vector instructions), which uses two
+    rows of `work` from `work_row` on.
+    """
+    for row in range(first, last):
+        for lane in range(block.shape[1]):
+            block[row, lane] = sigmoid(block[row, lane])
+
+
+def sigmoid_rows_in_passes(block, first, last, work, work_row):
+    """`sigmoid_rows` in three passes over each row (see the module's docstring).
+
+    The same bits as `sigmoid` on every element: e^r - 1 and k, then the table's 2^(j/64), then
+    the product and σ. work[work_row] holds k, work[work_row + 1] the table's values.
     """
     lanes = block.shape[1]
     for row in range(first, last):
         for lane in range(lanes):
             x = -min(max(block[row, lane], -SIGMOID_CLAMP), SIGMOID_CLAMP)
             k = np.floor(x * INV_STEP + 0.5)
-            r = (x - k * STEP_HI) - k * STEP_LO
-            block[row, lane] = r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0
-                                                                         + r * (1.0 / 120.0)))))
+            block[row, lane] = reduced_exponential_minus_1(x, k)
             work[work_row, lane] = k
         for lane in range(lanes):
             work[work_row + 1, lane] = POW2_FRACTIONS[int(work[work_row, lane]) & (TABLE_SIZE - 1)]
@@ -151,3 +166,8 @@ def sigmoid_rows(block, first, last, work, work_row):
                                << 52)                                           # 2^(k >> 6)
             scale = work[work_row + 1, lane]
             block[row, lane] = 1.0 / (1.0 + (scale + scale * block[row, lane]) * power)
+
+
+@overload(sigmoid_rows, inline="always")
+def _sigmoid_rows_compiled(block, first, last, work, work_row):
+    return sigmoid_rows_in_passes
