@@ -333,7 +333,7 @@ engine:
     description: Threads of the batch engine (0 = all cores).
     min: 0
   slots:
-    default: 8
+    default: 24
     description: (group, t-sequence) jobs each engine thread runs side by side; their robots' networks are stepped in one vectorised call. Results do not depend on it.
     min: 1
     max: 256
