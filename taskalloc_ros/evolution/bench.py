@@ -8,7 +8,11 @@ robot-steps of each generation) beside workers x the one-thread figure (`ratio`)
 wall-clock time covers everything a study does: starting the worker processes, loading the
 compiled engine, evolution's own bookkeeping and checkpoints; `generations_ratio` leaves out
 the start (each run's robot-steps over the seconds of its generations, summed over the runs
-that ran side by side), which is what a long study approaches.
+that ran side by side), which is what a long study approaches. Both compare the study with
+the engine alone, on random genotypes; `pool_ratio` compares it with itself: the same study
+run again in a pool of one worker (its runs one after the other, on one thread), so the
+same work and the same overheads, and asks how close `workers` workers come to `workers`
+times as fast.
 """
 
 from __future__ import annotations
@@ -58,6 +62,19 @@ def one_thread_rate(cfg: Config, *, repeats: int = 3, seed: int = 0) -> float:
     return float(np.median(rates))
 
 
+def timed_study(study: Config, workers: int) -> tuple[float, list[tuple[int, float]]]:
+    """Run the study in a fresh folder with `workers` workers; return its wall-clock seconds
+    and each run's logged (robot-steps, seconds of its generations)."""
+    with tempfile.TemporaryDirectory(prefix="taskalloc-bench-study-") as tmp:
+        started = time.perf_counter()
+        outcomes = run_study(Path(tmp) / "study", study, workers=workers)
+        wall = time.perf_counter() - started
+        failed = [run.name for run, _, error in outcomes if error is not None]
+        if failed:
+            raise RuntimeError(f"study benchmark: runs failed: {', '.join(failed)}")
+        return wall, [logged_generations(run.folder) for run, _, _ in outcomes]
+
+
 def study_benchmark(cfg: Config, *, generations: int = 40, workers: int | None = None,
                     repeats: int = 3, seed: int = 0) -> dict:
     """Run a clonal study of one run per worker in the process pool; return its throughput."""
@@ -70,17 +87,12 @@ def study_benchmark(cfg: Config, *, generations: int = 40, workers: int | None =
         "evolution": {"generations": generations},
         "study": {"conditions": ["clonal"], "seeds": list(range(1, workers + 1))},
     }, source="study benchmark")
-    with tempfile.TemporaryDirectory(prefix="taskalloc-bench-study-") as tmp:
-        out = Path(tmp) / "study"
-        started = time.perf_counter()
-        outcomes = run_study(out, study, workers=workers)
-        wall = time.perf_counter() - started
-        failed = [run.name for run, _, error in outcomes if error is not None]
-        if failed:
-            raise RuntimeError(f"study benchmark: runs failed: {', '.join(failed)}")
-        logged = [logged_generations(run.folder) for run, _, _ in outcomes]
+    wall, logged = timed_study(study, workers)
     steps = sum(count for count, _ in logged)
     rate = steps / wall
+    one_thread = study.with_overrides({"engine": {"threads": 1}}, source="study benchmark")
+    one_wall, one_logged = timed_study(one_thread, 1)       # the same runs, one at a time
+    one_worker = sum(count for count, _ in one_logged) / one_wall
     # while the runs ran side by side: the sum of each run's own robot-steps per second
     running = sum(count / seconds for count, seconds in logged if seconds > 0)
     return {"benchmark": "study", "runs": workers, "workers": workers,
@@ -91,5 +103,7 @@ def study_benchmark(cfg: Config, *, generations: int = 40, workers: int | None =
             "ratio": round(rate / (workers * single), 3),
             "generations_robot_steps_per_s": round(running),
             "generations_ratio": round(running / (workers * single), 3),
+            "one_worker_robot_steps_per_s": round(one_worker),
+            "pool_ratio": round(rate / (workers * one_worker), 3),
             "load_avg_1m": load_before, "load_avg_1m_end": load_average(),
             "cpus": os.cpu_count()}
