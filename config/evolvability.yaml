@@ -435,3 +435,11 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
     conditions: [single, clonal]
+  rank_until_frozen_gain8_ir_peak2_noise10_section62_literal:
+    description: "the defaults with both of Section 6.2's own wordings at once (open points 14 and 15): evolution.team_formation per_group ('first selecting two old groups ... This process is repeated to form the new groups': each new group bred from two groups selected once for it) and evolution.mutation_unit genotype ('the resulting new genotype is mutated with probability 0.04'). Twenty-fourth screen. Each alone was run from generation 0 (seventeenth screen, per_group: 4.01, 4.34, 3.98; twenty-first, genotype: leaves home after 1460-1590 generations, no reader). The hypothesis: together they make a new team a resample of one good team's members, seven in ten of them exact copies, the team-level inheritance with which evo-aclonal-single kept readers (sixteenth screen: 50 groups kept whole, 5.0-5.6) and evo-aclonal-multi keeps them (twenty-third screen), reached by the paper's own words instead of a diagnostic"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate, team_formation: per_group, mutation_unit: genotype, population_every: 100}
+      trial: {frozen_robot_scores: until_frozen}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0, ir_noise: 0.10}
+    conditions: [single]
