@@ -7,6 +7,11 @@ BAB t-sequences (120 trials): M_bar, the share of trials correctly allocated in 
 environment, each robot's foraging rate in A and in B; with GEN ROBOT, also the member whose
 genotype is nearest that robot of generation GEN's best group (mean |gene difference|; 0 is
 the same genotype), to see whether a robot found once stays in the best groups.
+
+Generations are numbered as in the run's generations.csv (0 is the first). Until the
+twenty-fourth screen this script read the best group of generation g - 1 for g, so in the
+series CSVs of earlier screens every row is one generation early and row 0 is the run's last
+generation.
 """
 
 import csv
@@ -27,11 +32,11 @@ cfg = load_config(f"{folder}/config.yaml")
 best = load_results(folder)["best_groups"]
 generations = sorted(set(range(first, last + 1, step)) | set(map(int, sys.argv[5:6])))
 sequences = postevaluation_sequences(20)
-ev = evaluate_groups(best[[g - 1 for g in generations]], cfg,
+ev = evaluate_groups(best[generations], cfg,
                      run_seed=int(cfg["evolution"]["seed"]), generation=0,
                      stream=STREAM_POSTEVALUATION, sequences=sequences, engine="batch")
 environments = ev.environments
-followed = best[int(sys.argv[5]) - 1][int(sys.argv[6])] if len(sys.argv) > 6 else None
+followed = best[int(sys.argv[5])][int(sys.argv[6])] if len(sys.argv) > 6 else None
 out = csv.writer(sys.stdout)
 out.writerow(["generation", "M_bar", "correct_A", "correct_B", "robot_forages_A",
               "robot_forages_B"] + (["nearest_to_followed", "its_distance"]
@@ -43,6 +48,6 @@ for i, generation in enumerate(generations):
     row += [round(float(np.mean(u[environments == e] == 5.0)), 2) for e in (0, 1)]
     row += [" ".join(f"{v:.2f}" for v in r) for r in rates]
     if followed is not None:
-        distance = np.abs(best[generation - 1] - followed).mean(axis=1)
+        distance = np.abs(best[generation] - followed).mean(axis=1)
         row += [int(distance.argmin()), round(float(distance.min()), 3)]
     out.writerow(row)
