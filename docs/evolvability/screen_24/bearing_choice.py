@@ -90,8 +90,7 @@ def main() -> None:
         out.writerow(["group", letter, "", "", len(f), round(float(f.sum(axis=1).mean()), 3), "",
                       round(float(f.sum(axis=1).var()), 3), round(float(np.sum(p * (1 - p))), 3),
                       round(float(right[env == code].mean()), 3)])
-    print(f"# M_bar {ev.M_bar[0]:.4f}",
-          file=sys.stderr)
+    print(f"# M_bar {ev.M_bar[0]:.4f}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -41,11 +41,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "screen_17"))
 from held_out import held_out_controllers, scores  # noqa: E402
 
-from taskalloc_ros.core.params import CAMERA, FLOOR  # noqa: E402
+from taskalloc_ros.core.params import FLOOR  # noqa: E402
 from taskalloc_ros.graph.compiled import CompiledCTRNNController, warm_up  # noqa: E402
+from taskalloc_ros.graph.rules import GREEN, RED, sector_seen  # noqa: E402
 from taskalloc_ros.postevaluation.shipped import find_shipped  # noqa: E402
 
-GREEN, RED = 1, 2
+CENTRE = 1                    # sector_seen's centre camera sector
 PHASE1 = ("still", "face_green")
 TURN = 0.3                    # wheel command while scanning (turns left on the spot)
 RIGHT = {True: (3, 4), False: (1, 2)}   # foragers of a right allocation: Env A, Env B
@@ -70,13 +71,11 @@ class HeadingChooser:
     def __init__(self, forager, cfg, windows: tuple[float, float], phase1: str = "still",
                  robot: int = 0):
         self.forager = CompiledCTRNNController(forager, cfg)
-        self.robot, self.sequence = robot, -1
+        self.robot, self.sequence = robot, -1   # run_sequence resets it at each t-sequence start
         self.phase1_behaviour = phase1
         self.steps, self.phase1 = int(cfg["trial"]["steps"]), int(cfg["trial"]["phase1_steps"])
         turn = steps_per_turn(cfg)
         self.limits = (windows[0] * turn, windows[1] * turn)
-        self.reset()
-        self.sequence = -1      # each t-sequence begins with a reset: the first is number 0
 
     def reset(self) -> None:
         self.forager.reset()
@@ -93,7 +92,7 @@ class HeadingChooser:
         if step == 0:
             self.role, self.scanned = "nest", 0
         if step < self.phase1:
-            if self.phase1_behaviour == "face_green" and raw[CAMERA + 3 * 1 + GREEN] < 0.5:
+            if self.phase1_behaviour == "face_green" and sector_seen(raw, GREEN) != CENTRE:
                 return (-TURN, TURN)      # turn until the nest light is in the centre sector
             return (0.0, 0.0)
         if self.role == "patroller":
@@ -101,7 +100,7 @@ class HeadingChooser:
         if self.role == "nest":
             dark = bool(raw[FLOOR] > 0.75)
             limit = self.limits[0 if dark else 1]
-            if raw[CAMERA + 3 * 1 + RED] > 0.5 and self.scanned <= limit:
+            if sector_seen(raw, RED) == CENTRE and self.scanned <= limit:
                 self.role = "forager"
             elif self.scanned > limit:
                 self.role = "patroller"
@@ -144,8 +143,8 @@ class ClocklessChooser(HeadingChooser):
         trial = self.clock // self.steps
         self.clock += 1
         forager = self.forager.act(raw)
-        green = max(raw[CAMERA + 3 * s + GREEN] for s in range(3)) > 0.5
-        centred = raw[CAMERA + 3 * 1 + GREEN] > 0.5
+        green_sector = sector_seen(raw, GREEN)
+        green, centred = green_sector >= 0, green_sector == CENTRE
         in_nest = raw[FLOOR] > 0.25
         if self.role == "forager":
             self.left = self.left or not in_nest
@@ -160,7 +159,7 @@ class ClocklessChooser(HeadingChooser):
             self.charge = 1.0
             return (0.0, 0.0) if centred else (-TURN, TURN)
         dark = bool(raw[FLOOR] > 0.75)
-        if raw[CAMERA + 3 * 1 + RED] > 0.5:
+        if sector_seen(raw, RED) == CENTRE:
             self.role, self.left = "forager", False
         else:
             self.charge *= self.decay[0 if dark else 1]
@@ -174,7 +173,7 @@ class ClocklessChooser(HeadingChooser):
 CHOOSERS = {"clock": HeadingChooser, "clockless": ClocklessChooser}
 
 
-def split_shares(decisions: dict, robots: int) -> dict:
+def split_shares(decisions: dict) -> dict:
     """Share of trials whose count of chosen foragers is a right allocation, per environment
     (all trials, and each t-sequence's first trial alone), and the mean count; a trial's
     environment is the floor its robots chose on, a robot that made no choice counts as not
@@ -234,7 +233,7 @@ def main() -> None:
         out.writerow({"chooser": chooser, "start_heading": cfg["trial"]["start_heading_towards"],
                       "phase1": phase1,
                       "window_A": wa, "window_B": wb, **row,
-                      **split_shares(HeadingChooser.decisions, robots)})
+                      **split_shares(HeadingChooser.decisions)})
         sys.stdout.flush()
 
 
