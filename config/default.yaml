@@ -100,7 +100,7 @@ sensors:
     max: 180.0
   ir_table_file:
     default: ""
-    description: "[open point 3] Evorobot-format IR sample table (robot obstacle); empty = use the parametric model."
+    description: "[open point 3] Evorobot-format IR sample table (robot obstacle; header `nsensors nangles ndistances initdist interval`, its blocks optionally opened by `TURN k` and the file closed by `END`, as Evorobot's and FARSA's .sam files are); empty = use the parametric model."
   ir_noise:
     default: 0.10
     description: "[open point 4] Uniform noise in [-ir_noise, ir_noise] (fraction of full scale) added to each IR reading. 0.10 with ir_peak 2 since the fifteenth screen (docs/evolvability); 0.05 was the first reading."

@@ -19,7 +19,7 @@ from taskalloc_ros.core.model import Model
 from taskalloc_ros.core.params import CAMERA, ENV_A, ENV_B, FLOOR, TASK_F, TASK_NONE, TASK_P
 from taskalloc_ros.core.randomness import TrialDraws, draw_trial, sequence_draws, trial_rng
 from taskalloc_ros.core.robot import MOTION_ROWS, MOVE_ROWS, drive, freeze_outside_arena, move_group
-from taskalloc_ros.core.sensors import read_sensors
+from taskalloc_ros.core.sensors import load_evorobot_table, read_sensors
 from taskalloc_ros.core.trial import Trial, count_nest_and_site, phase_of_step, run_sequence
 
 CFG = load_config()
@@ -333,6 +333,42 @@ def test_evorobot_sample_table_is_read_and_used(tmp_path):
     read_sensors(poses, np.array([[1.0, 0.0]] * 2), ENV_A, 1, 25.0, 105.0, 0.0, np.zeros((1, 2, 8)),
                  0, model.params, model.ir_axes, model.ir_table, model.ir_table_meta, out)
     assert out[0, 0] == pytest.approx(800 / 1023) and out[0, 1:8].sum() == 0
+
+
+def sample_file(n_dist: int, n_angles: int, marked: bool, turn_of=lambda d: d) -> str:
+    """An Evorobot sample file whose readings are 100 d + s (distance d, sensor s); `marked`
+    opens each block with `TURN k` (k = turn_of(d)) and closes the file with END."""
+    rows = [f"8 {n_angles} {n_dist} 5 2"]
+    for d in range(n_dist):
+        if marked:
+            rows.append(f"TURN {turn_of(d)}")
+        rows += [" ".join(str(100 * d + s) for s in range(8)) for _ in range(n_angles)]
+    return "\n".join(rows + (["END"] if marked else [])) + "\n"
+
+
+def test_the_turn_and_end_markers_of_shipped_sample_files_are_read(tmp_path):
+    """Evorobot's and FARSA's own .sam files open each distance block with `TURN k` and end
+    with END; the table read from such a file equals the one read from its bare readings."""
+    marked, bare = tmp_path / "marked.sam", tmp_path / "bare.sam"
+    marked.write_text(sample_file(3, 4, marked=True))
+    bare.write_text(sample_file(3, 4, marked=False))
+    table, meta = load_evorobot_table(str(marked))
+    assert table.shape == (3, 4, 8)
+    assert table[2, 3, 7] == pytest.approx(207 / 1023)
+    np.testing.assert_array_equal(table, load_evorobot_table(str(bare))[0])
+    np.testing.assert_array_equal(meta, [0.5, 0.2, 3.0, 4.0])
+
+
+@pytest.mark.parametrize("text, message", [
+    (sample_file(3, 4, marked=True, turn_of=lambda d: 2 - d), "'TURN 2' after 0 readings"),
+    (sample_file(3, 4, marked=True) + "9\n", "'9' after END"),
+    (sample_file(3, 4, marked=False).replace("207", "x7"), "'x7' is not a reading"),
+])
+def test_a_sample_file_out_of_order_names_what_is_wrong(tmp_path, text, message):
+    bad = tmp_path / "bad.sam"
+    bad.write_text(text)
+    with pytest.raises(ValueError, match=f"bad.sam: {message}"):
+        load_evorobot_table(str(bad))
 
 
 def test_a_malformed_ir_table_is_rejected_with_its_name(tmp_path):

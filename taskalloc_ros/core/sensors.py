@@ -180,22 +180,50 @@ def no_ir_table() -> tuple[np.ndarray, np.ndarray]:
     return np.zeros((1, 1, N_IR)), np.array([0.0, 1.0, 1.0, 1.0])
 
 
+def sample_readings(path: str, words: list[str], block: int) -> list[float]:
+    """The readings of a sample file's body (`block` readings per distance), its `TURN k`
+    block markers and closing `END` checked and dropped; what is out of place names itself."""
+    readings: list[float] = []
+    turns, i = 0, 0
+    while i < len(words):
+        word = words[i]
+        if word == "END":
+            if i + 1 < len(words):
+                raise ValueError(f"{path}: {words[i + 1]!r} after END")
+            break
+        if word == "TURN":
+            got = words[i + 1] if i + 1 < len(words) else "nothing"
+            if got != str(turns) or len(readings) != turns * block:
+                raise ValueError(f"{path}: 'TURN {got}' after {len(readings)} readings, expected "
+                                 f"'TURN {turns}' after {turns * block}")
+            turns, i = turns + 1, i + 2
+            continue
+        try:
+            readings.append(float(word))
+        except ValueError:
+            raise ValueError(f"{path}: {word!r} is not a reading") from None
+        i += 1
+    return readings
+
+
 def load_evorobot_table(path: str) -> tuple[np.ndarray, np.ndarray]:
     """Read an Evorobot-format IR sample file into (table (dist, angle, sensor), meta).
 
     Format: a header line `nsensors nangles ndistances initdist interval` (distances in mm,
     measured as the gap between the two bodies), then ndistances blocks of nangles lines of
     nsensors integer readings in 0..1023, the angles evenly covering 360 degrees CCW from the
-    robot's front. Readings are scaled to [0, 1]; meta holds (initdist cm, interval cm, n, n).
+    robot's front. As in the files Evorobot and FARSA ship, each block may open with a
+    `TURN k` line (k = 0, 1, ... in order) and the file may close with `END`. Readings are
+    scaled to [0, 1]; meta holds (initdist cm, interval cm, n, n).
     """
     with open(path, encoding="utf-8") as handle:
         words = handle.read().split()
     try:
         n_sensors, n_angles, n_dist = (int(w) for w in words[:3])
         init_mm, interval_mm = float(words[3]), float(words[4])
-        values = np.array([float(w) for w in words[5:5 + n_sensors * n_angles * n_dist]])
     except (ValueError, IndexError):
         raise ValueError(f"{path}: not an Evorobot sample table (bad header)") from None
+    values = np.array(sample_readings(path, words[5:], n_sensors * n_angles))
     if n_sensors != N_IR:
         raise ValueError(f"{path}: table has {n_sensors} sensors, the e-puck has {N_IR}")
     if values.size != n_sensors * n_angles * n_dist or interval_mm <= 0:
