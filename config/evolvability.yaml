@@ -420,13 +420,13 @@ variants:
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
     conditions: [single]
   rank_until_frozen_gain8_ir_peak2_noise10_genotype_mutation:
-    description: "the defaults + the second reading of the mutation rate (evolution.mutation_unit genotype: Section 6.2's 'the resulting new genotype is mutated with probability 0.04', a new genotype mutated on every gene with probability 0.04, where Section 6.1's per-gene reading mutates about 4 of its 103 genes every time). Twenty-first screen. The hypothesis: a floor reader's lineage dies out because too few of its children still read (54 %, twentieth screen) for its 1.25-1.41 parent draws; with most children exact copies (0.7 x 0.96 of them), a reader leaves more readers than it takes places"
+    description: "the defaults + the second reading of the mutation rate (evolution.mutation_unit genotype: Section 6.2's 'the resulting new genotype is mutated with probability 0.04', a new genotype mutated on every gene with probability 0.04, where Section 6.1's per-gene reading mutates about 4 of its 103 genes every time). Twenty-first screen. The hypothesis: a floor reader's lineage dies out because too few of its children still read (54 %, twentieth screen) for its 1.25-1.41 parent draws; with most children exact copies (0.7 x 0.96 of them), a reader leaves more readers than it takes places. Twenty-fifth screen: evo-clonal by this reading (seeds 1 and 2, 1000 generations) stays home too (3.00)"
     config:
       evolution: {selection: rank_proportional, multi_parent_scores: reevaluate, mutation_unit: genotype, population_every: 100}
       trial: {frozen_robot_scores: until_frozen}
       ctrnn: {gain_range: [1.0, 8.0]}
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
-    conditions: [single, multi]
+    conditions: [single, multi, clonal]
   fitness_proportional_until_frozen_gain8_ir_peak2_noise10:
     description: "the defaults with the first reading of the selection (evolution.selection fitness_proportional: roulette on the scores among the best 60, as Section 6.1's 'fitness-proportional selection from the 60 best genotypes' and Section 6.2's 'roulette wheel selection from the 60 best groups' are worded; open point 11). Twenty-second screen. The first reading was set aside on the first model (frozen robots scoring nothing, gain in [1, 13], IR at half today's strength), where every robot stayed home for 790 generations; it was never run on today's defaults. The hypothesis: with frozen robots keeping what they earned and the stronger IR, the stay-home plateau is no longer flat, and the milder pressure keeps more lineages (and their rare floor readers) alive than linear ranking does"
     config:
