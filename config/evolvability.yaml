@@ -427,6 +427,14 @@ variants:
       ctrnn: {gain_range: [1.0, 8.0]}
       sensors: {ir_peak: 2.0, ir_noise: 0.10}
     conditions: [single, multi, clonal]
+  rank_until_frozen_gain8_ir_peak2_noise10_red:
+    description: "the defaults + robots start facing the foraging (red) light (trial.start_heading_towards foraging_light, open point 8's other reading: Fig. 1's caption calls the red light 'the light'). Twenty-sixth screen. Five clones can split the tasks only through what differs between them; a robot that stands still in Phase 1, as stay-home robots do, sees the red light the moment it comes on in 2.1 robots per trial when they start facing it (one or two in 60 % of trials, Env B's allocation) and in 0.46 when they start facing the nest light (start_cue.csv). On the first model (IR x1, noise 0.05) evo-clonal stayed home for 600 generations with either start (second screen). Measured (evo-clonal seeds 1 and 2, 1000 generations): both stay home (2.999, 3.000, never a running median of 3.5), as with the defaults' start"
+    config:
+      evolution: {selection: rank_proportional, multi_parent_scores: reevaluate}
+      trial: {frozen_robot_scores: until_frozen, start_heading_towards: foraging_light}
+      ctrnn: {gain_range: [1.0, 8.0]}
+      sensors: {ir_peak: 2.0, ir_noise: 0.10}
+    conditions: [clonal, single, multi]
   fitness_proportional_until_frozen_gain8_ir_peak2_noise10:
     description: "the defaults with the first reading of the selection (evolution.selection fitness_proportional: roulette on the scores among the best 60, as Section 6.1's 'fitness-proportional selection from the 60 best genotypes' and Section 6.2's 'roulette wheel selection from the 60 best groups' are worded; open point 11). Twenty-second screen. The first reading was set aside on the first model (frozen robots scoring nothing, gain in [1, 13], IR at half today's strength), where every robot stayed home for 790 generations; it was never run on today's defaults. The hypothesis: with frozen robots keeping what they earned and the stronger IR, the stay-home plateau is no longer flat, and the milder pressure keeps more lineages (and their rare floor readers) alive than linear ranking does"
     config:
