@@ -50,21 +50,36 @@ def by_group_size(genotype: np.ndarray, configs: list, sizes: list, per_type: in
                           round(float(right[env == code].mean()), 3), *rates])
 
 
-def per_robot(group: np.ndarray, cfg, per_type: int, out) -> None:
-    out.writerow(["robot", "environment", "forage_rate", "forage_rate_front_two",
-                  "forage_rate_back_three", "auc_front_rank", "mannwhitney_p"])
-    rows, tasks, env, _, _ = robot_trials(group, cfg, per_type)
+def share(went: np.ndarray):
+    """The share of True in `went`, rounded; empty where there is none to count."""
+    return round(float(went.mean()), 3) if len(went) else ""
+
+
+def robot_places(group: np.ndarray, cfg, per_type: int) -> tuple[list[dict], float]:
+    """Per robot and environment of a group: forage rates overall, from the front two and the
+    back three places of the queue, and the AUC of the front rank; and the group's M_bar."""
+    rows, tasks, env, _, m_bar = robot_trials(group, cfg, per_type)
     forages = tasks == TASK_F
     rank = rows["p2_front_rank"]
+    found = []
     for r in range(len(group)):
         for letter, code in (("A", 0), ("B", 1)):
             mask = (env == code) & np.isfinite(rank[:, r])
             f, k = forages[mask, r], rank[mask, r]
             a, p = auc(k[f], k[~f])
-            out.writerow([r, letter, round(float(f.mean()), 3),
-                          round(float(f[k < 2].mean()), 3) if (k < 2).any() else "",
-                          round(float(f[k >= 2].mean()), 3) if (k >= 2).any() else "",
-                          round(a, 3), f"{p:.2g}"])
+            found.append({"robot": r, "environment": letter,
+                          "forage_rate": round(float(f.mean()), 3),
+                          "forage_rate_front_two": share(f[k < 2]),
+                          "forage_rate_back_three": share(f[k >= 2]),
+                          "auc_front_rank": round(a, 3), "mannwhitney_p": f"{p:.2g}"})
+    return found, m_bar
+
+
+def per_robot(group: np.ndarray, cfg, per_type: int, out) -> None:
+    found, _ = robot_places(group, cfg, per_type)
+    out.writerow(list(found[0]))
+    for row in found:
+        out.writerow(list(row.values()))
 
 
 def main() -> None:
