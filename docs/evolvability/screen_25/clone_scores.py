@@ -23,15 +23,13 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from clone_search import clones, start_genes  # noqa: E402
+from clone_search import MODEL, clones, start_genes  # noqa: E402
 from reader_search import score  # noqa: E402
 
 from taskalloc_ros.core.randomness import STREAM_POSTEVALUATION  # noqa: E402
 from taskalloc_ros.evolution.operators import gaussian_mutation  # noqa: E402
 from taskalloc_ros.postevaluation.evolvability import behaviour  # noqa: E402
 from taskalloc_ros.postevaluation.shipped import find_shipped  # noqa: E402
-
-MODEL = "evo-aclonal-multi_ir_peak2_noise10_seed1_gen2484"
 
 
 def main() -> None:

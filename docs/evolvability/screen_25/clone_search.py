@@ -37,6 +37,7 @@ from taskalloc_ros.postevaluation.evolvability import behaviour  # noqa: E402
 from taskalloc_ros.postevaluation.shipped import find_shipped  # noqa: E402
 
 ROBOTS = 5
+MODEL = "evo-aclonal-multi_ir_peak2_noise10_seed1_gen2484"   # the defaults' model
 
 
 def clones(x) -> np.ndarray:
@@ -65,7 +66,7 @@ def describe(ev, i: int = 0) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--start", default="random")
-    parser.add_argument("--model", default="evo-aclonal-multi_ir_peak2_noise10_seed1_gen2484",
+    parser.add_argument("--model", default=MODEL,
                         help="a shipped group whose config is the model searched in")
     parser.add_argument("--iterations", type=int, default=400)
     parser.add_argument("--sigma", type=float, default=0.15)

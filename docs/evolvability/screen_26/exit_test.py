@@ -19,18 +19,14 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "screen_17"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 from held_out import held_out_controllers  # noqa: E402
+from who_goes import light_axis  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.params import TASK_F  # noqa: E402
 from taskalloc_ros.core.robot import heading_trig  # noqa: E402
 from taskalloc_ros.graph.compiled import CompiledCTRNNController, CompiledTrial, warm_up  # noqa: E402
-
-
-def light_axis(draws) -> np.ndarray:
-    """The unit vector from the nest centre towards the red light."""
-    axis = np.array([draws.light_x, draws.light_y])
-    return axis / np.hypot(*axis)
 
 
 def onto_axis(trial, robot: int, exit_distance: float) -> None:

@@ -58,7 +58,7 @@ def main() -> None:
                 x = k * 2.5 + j * 1.0 + (i - 1) * 0.25
                 ax[3].bar([x], [float(r["forage_rate_was_front"])], 0.22, color=c,
                           alpha=1.0 if env == "A" else 0.45)
-                ax[3].bar([x + 0.0], [-float(r["forage_rate_was_back"])], 0.22, color=c,
+                ax[3].bar([x], [-float(r["forage_rate_was_back"])], 0.22, color=c,
                           alpha=1.0 if env == "A" else 0.45, hatch="//")
     ax[0].set(xlabel="place in the queue towards the red light (0: nearest)",
               ylabel="forage rate", title="(a) who goes, groups of 5", xticks=range(5))

@@ -21,8 +21,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "screen_17"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from exit_test import check_exit, genotype_parser, light_axis, load_genotype, onto_axis  # noqa: E402
+from exit_test import check_exit, genotype_parser, load_genotype, onto_axis  # noqa: E402
 from held_out import held_out_controllers  # noqa: E402
+from who_goes import light_axis  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.params import TASK_F  # noqa: E402

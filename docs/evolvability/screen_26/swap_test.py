@@ -23,7 +23,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "screen_17"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from held_out import held_out_controllers  # noqa: E402
-from who_goes import load_group  # noqa: E402
+from who_goes import light_axis, load_group  # noqa: E402
 
 from taskalloc_ros.core.config import load_config  # noqa: E402
 from taskalloc_ros.core.params import TASK_F  # noqa: E402
@@ -41,8 +41,7 @@ class SwapTrial(CompiledTrial):
         super().advance(wheels)
         if self.step != self.model.params.phase1_steps:
             return
-        axis = np.array([self.draws.light_x, self.draws.light_y])
-        towards = self.poses[:, :2] @ (axis / np.hypot(*axis))
+        towards = self.poses[:, :2] @ light_axis(self.draws)
         front, back = int(np.argmax(towards)), int(np.argmin(towards))
         SwapTrial.ends.append((front, back))
         if SwapTrial.swap and not (self.frozen[front] or self.frozen[back]):

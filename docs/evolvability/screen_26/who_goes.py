@@ -56,6 +56,12 @@ FEATURES = ("start_radius", "phase1_ir", "phase1_blocked", "moved_phase1", "p2_r
 EARLY = 50   # the first steps of Phase 2 (5 s) in which the early_p2 features are noted
 
 
+def light_axis(draws) -> np.ndarray:
+    """The unit vector from the nest centre towards the red light."""
+    axis = np.array([draws.light_x, draws.light_y])
+    return axis / np.hypot(*axis)
+
+
 class WhoGoesTrial(CompiledTrial):
     """A compiled trial that notes, per robot, what it met before Phase 2."""
 
@@ -64,12 +70,9 @@ class WhoGoesTrial(CompiledTrial):
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        radius = self.draws.nest_radius
-        start = self.poses
-        repositioned = np.allclose(start, self.draws.start_poses)
-        self._note = {"start_radius": np.hypot(start[:, 0], start[:, 1]) / radius,
+        self._note = {"start_radius": np.hypot(*self.poses[:, :2].T) / self.draws.nest_radius,
                       "phase1_ir": np.zeros(self.robots), "phase1_blocked": np.zeros(self.robots),
-                      "moved_phase1": np.zeros(self.robots), "repositioned": repositioned,
+                      "moved_phase1": np.zeros(self.robots),
                       "early_p2_ir": np.zeros(self.robots),
                       "early_p2_blocked": np.zeros(self.robots)}
         WhoGoesTrial.notes.append(self._note)
@@ -97,9 +100,7 @@ class WhoGoesTrial(CompiledTrial):
         if self.step == p1:
             x, y, heading = self.poses[:, 0], self.poses[:, 1], self.poses[:, 2]
             radius = self.draws.nest_radius
-            axis = np.array([self.draws.light_x, self.draws.light_y])
-            axis /= np.hypot(*axis)
-            towards = (x * axis[0] + y * axis[1]) / radius
+            towards = self.poses[:, :2] @ light_axis(self.draws) / radius
             to_light = np.arctan2(self.draws.light_y - y, self.draws.light_x - x)
             bearing = (np.degrees(to_light - heading) + 180.0) % 360.0 - 180.0
             to_u = np.stack([np.cos(to_light), np.sin(to_light)])
